@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# ctxsar_test(name SOURCES ... LINKS ...): a gtest binary with the test data folders compiled in
+# (BT.CPP's BT_TEST_FOLDER), discovered into CTest test by test.
+function(ctxsar_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINKS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LINKS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    CTXSAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CTXSAR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    CTXSAR_CONFORMANCE_DIR="${PROJECT_SOURCE_DIR}/../shared/conformance")
+  ctxsar_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+foreach(layer core world context experiment robot sim mission)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${layer}/CMakeLists.txt)
+    add_subdirectory(unit/${layer})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
+  add_subdirectory(integration)
+endif()
