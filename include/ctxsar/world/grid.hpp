@@ -3,6 +3,7 @@
 /// Grid geometry shared by every map layer: nav2's convention, cell (0, 0) is the lower-left
 /// pixel of the image, x grows to the right (columns), y grows up (rows counted from the bottom).
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <vector>
