@@ -12,6 +12,7 @@ namespace ctxsar::app {
 using Runner = std::function<int()>;
 
 void registerRulesCommands(CLI::App& app, Runner& run);
+void registerStatsCommand(CLI::App& app, Runner& run);
 
 /// Exit codes shared by every command (DESIGN §5).
 inline constexpr int kExitOk = 0;

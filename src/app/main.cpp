@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
 
   ctxsar::app::Runner run;
   ctxsar::app::registerRulesCommands(app, run);
+  ctxsar::app::registerStatsCommand(app, run);
 
   try {
     app.parse(argc, argv);

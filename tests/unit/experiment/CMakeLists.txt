@@ -1,0 +1,13 @@
+# Unit tests of the experiment layer, and a test of the `ctxsar stats` command run as a process.
+if(TARGET ctxsar_experiment)
+  ctxsar_test(experiment_stats_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/stats_test.cpp
+    LINKS ctxsar::experiment)
+  ctxsar_test(experiment_sample_file_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sample_file_test.cpp
+    LINKS ctxsar::experiment)
+  if(TARGET ctxsar)
+    ctxsar_test(experiment_stats_cli_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/stats_cli_test.cpp
+      LINKS nlohmann_json::nlohmann_json)
+    target_compile_definitions(experiment_stats_cli_test PRIVATE CTXSAR_BINARY="$<TARGET_FILE:ctxsar>")
+    add_dependencies(experiment_stats_cli_test ctxsar)
+  endif()
+endif()
