@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// The navigator's two OMPL setups (Table 2, MOTION_PLANNER ∈ {coarsePlanner, finePlanner}).
+/// OMPL stays behind this header (pimpl-free: the planner keeps only its options and builds the
+/// OMPL objects inside each plan() call). docs/navigation.md explains every default.
+
+#include <ctxsar/robot/clearance_field.hpp>
+#include <ctxsar/robot/path_planner.hpp>
+
+#include <cstdint>
+#include <string_view>
+
+namespace ctxsar::robot {
+
+/// Which search an OmplPlanner runs.
+enum class OmplSetup {
+  /// RRTConnect in R², stops at the first solution, then shortcut + vertex reduction.
+  Coarse,
+  /// RRT* in R² with a path-length + clearance objective, spends its whole iteration budget
+  /// improving the path, then cost-aware shortcutting.
+  Fine,
+};
+
+/// Construction-time options of one setup. Use coarse() / fine() for the shipped defaults.
+struct OmplPlannerOptions {
+  OmplSetup setup = OmplSetup::Coarse;
+  /// Radius of the robot's circular footprint. A state is in collision when its clearance is
+  /// below this; the start and the goal must be at least this far from obstacles.
+  double robot_radius_m = 0.25;
+  /// Extra clearance demanded on top of robot_radius_m away from the start and the goal (the
+  /// "inflation" of a costmap). Within inflation_m of the start or the goal the requirement
+  /// ramps down to what those points have, so a robot standing close to a wall can leave it.
+  double inflation_m = 0.30;
+  /// Distance between collision checks along a motion, in cells of the map. Clamped at plan time
+  /// so that no motion between two valid states can cross an obstacle cell (see plan()).
+  double check_step_cells = 1.0;
+  /// Planner iterations (termination-condition evaluations) per attempt: the deterministic
+  /// budget. Coarse stops earlier at its first solution; Fine always spends all of it.
+  std::uint64_t max_iterations = 20000;
+  /// Longest motion added to a tree in one step (OMPL's "range").
+  double range_m = 4.0;
+  /// Fine only: probability of sampling the goal (done by ctxsar's own seeded sampler).
+  double goal_bias = 0.05;
+  /// Fine only: cost per metre is 1 + clearance_weight_m / clearance (clearance floored at
+  /// 1 cm), so a metre at 0.3 m from a wall costs (1 + w/0.3) while open space costs ~1.
+  double clearance_weight_m = 0.3;
+  /// Sampling is restricted to the bounding box of start and goal grown by this margin (clipped
+  /// to the grid); when that fails, one more attempt samples the whole grid. <= 0: whole grid.
+  double planning_margin_m = 15.0;
+  /// Consecutive waypoints of the returned path are at most this far apart.
+  double waypoint_spacing_m = 1.0;
+  /// Which cells are obstacles (unknown free by default: plans run into the unexplored).
+  ClearanceFieldOptions cells;
+
+  /// RRTConnect, 0.30 m inflation, checks every cell, 20 000 iterations, 4 m range.
+  static OmplPlannerOptions coarse();
+  /// RRT*, 0.05 m inflation, checks every quarter cell, 3 000 iterations, 1.5 m range,
+  /// 0.5 m waypoints.
+  static OmplPlannerOptions fine();
+
+  /// Throws ctxsar::LogicError naming the first field that is non-finite or out of range.
+  void validate() const;
+};
+
+/// A PathPlanner running one OMPL setup on a ClearanceField of the request's grid.
+///
+/// Determinism: every random draw comes from generators seeded from PlanRequest::seed (ctxsar's
+/// own state sampler and path simplifier seed OMPL's RNG instances locally), and the search stops
+/// on an iteration count, never on wall time. The same (seed, map, request, options) therefore
+/// give the same path in any process and in any order of calls; OMPL's process-wide
+/// RNG::setSeed is not needed (see seedOmplProcessOnce()).
+///
+/// plan() is const and thread-safe: it builds its own OMPL objects each call.
+class OmplPlanner final : public PathPlanner {
+ public:
+  /// Validates the options (throws ctxsar::LogicError) and sets OMPL's log level to WARN.
+  explicit OmplPlanner(OmplPlannerOptions options);
+
+  /// Status checks first, in this order: StartOffMap, StartInCollision, GoalOffMap,
+  /// GoalInCollision (clearance below robot_radius_m); then the search. Throws
+  /// ctxsar::LogicError on an empty or inconsistent grid, a non-finite start or goal, or a grid
+  /// so coarse that no check step guarantees that motions never cross an obstacle cell
+  /// (robot_radius_m <= 0.92 * resolution).
+  PlanResult plan(const world::OccupancyGrid& map, const PlanRequest& request) const override;
+  std::string_view name() const override;
+  const OmplPlannerOptions& options() const { return options_; }
+
+  /// Plans on a field built by the caller (e.g. reused across several queries on one map).
+  /// `field` must use options().cells and already include the request's critical cells;
+  /// request.is_critical is ignored here.
+  PlanResult plan(const ClearanceField& field, const PlanRequest& request) const;
+
+ private:
+  OmplPlannerOptions options_;
+};
+
+/// Calls ompl::RNG::setSeed(seed) the first time it is called in the process and returns true;
+/// later calls do nothing and return false. OMPL 1.5's seed is process-wide and only takes
+/// effect before the first OMPL RNG exists, so a mission calls this once, first thing in main.
+/// ctxsar's planners do not depend on it (see OmplPlanner); it only makes OMPL-internal choices
+/// that never reach a path (e.g. GNAT's tree layout) repeatable. Thread-safe.
+bool seedOmplProcessOnce(std::uint32_t seed);
+
+}  // namespace ctxsar::robot

@@ -1,0 +1,403 @@
+#include <ctxsar/robot/ompl_planner.hpp>
+
+#include <ctxsar/core/error.hpp>
+
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <memory>
+#include <string>
+
+namespace ctxsar::robot {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+std::string_view toString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Solved: return "solved";
+    case PlanStatus::StartOffMap: return "start_off_map";
+    case PlanStatus::StartInCollision: return "start_in_collision";
+    case PlanStatus::GoalOffMap: return "goal_off_map";
+    case PlanStatus::GoalInCollision: return "goal_in_collision";
+    case PlanStatus::NoPathFound: return "no_path_found";
+  }
+  return "unknown";
+}
+
+double pathLength(const std::vector<Waypoint>& path) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    length += std::hypot(path[i].x_m - path[i - 1].x_m, path[i].y_m - path[i - 1].y_m);
+  return length;
+}
+
+namespace {
+
+/// Bound used to clamp the check step: a point inside an obstacle cell between two checked
+/// points p (clearance >= r) implies r <= (sqrt(2) - 1/2) * res + step / 2 (cell-centre distance
+/// error of both cells plus half a step). See docs/navigation.md, "Why paths never cross walls".
+constexpr double kCrossingBoundCells = 1.41421356237 - 0.5;
+constexpr double kClearanceFloorM = 0.01;  // avoids 1/0 in the clearance cost
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+std::uint32_t subSeed(std::uint64_t seed, std::uint64_t salt) {
+  return static_cast<std::uint32_t>(splitmix64(seed ^ splitmix64(salt)) >> 32);
+}
+
+/// Clearance the robot must have at a point: robot_radius + inflation, ramped down near the
+/// start and the goal to what those points have (never below the footprint).
+struct Requirement {
+  double footprint_m, inflated_m;
+  double sx, sy, start_clearance_m;
+  double gx, gy, goal_clearance_m;
+  double at(double x, double y) const {
+    const double relaxed = std::min(start_clearance_m + std::hypot(x - sx, y - sy),
+                                    goal_clearance_m + std::hypot(x - gx, y - gy));
+    return std::min(inflated_m, std::max(footprint_m, relaxed));
+  }
+};
+
+const double* xy(const ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
+
+/// OMPL's "what is valid" half: reads the clearance field.
+class FieldValidityChecker final : public ob::StateValidityChecker {
+ public:
+  FieldValidityChecker(const ob::SpaceInformationPtr& si, const ClearanceField& field, Requirement req)
+      : ob::StateValidityChecker(si), field_(field), req_(req) {
+    specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
+  }
+  bool isValid(const ob::State* s) const override {
+    const double* p = xy(s);
+    return field_.clearanceAt(p[0], p[1]) >= req_.at(p[0], p[1]);
+  }
+  double clearance(const ob::State* s) const override {
+    const double* p = xy(s);
+    return field_.clearanceAt(p[0], p[1]);
+  }
+
+ private:
+  const ClearanceField& field_;
+  Requirement req_;
+};
+
+/// Uniform sampling from a locally seeded OMPL RNG, plus goal biasing from the same RNG (so that
+/// RRT*'s own, process-seeded goal-bias draw can be switched off).
+class SeededSampler final : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint32_t seed, double gx, double gy, double goal_bias)
+      : ob::RealVectorStateSampler(space), gx_(gx), gy_(gy), goal_bias_(goal_bias) {
+    rng_.setLocalSeed(seed);
+  }
+  void sampleUniform(ob::State* state) override {
+    if (goal_bias_ > 0.0 && rng_.uniform01() < goal_bias_) {
+      auto* v = state->as<ob::RealVectorStateSpace::StateType>()->values;
+      v[0] = gx_;
+      v[1] = gy_;
+      return;
+    }
+    ob::RealVectorStateSampler::sampleUniform(state);
+  }
+
+ private:
+  double gx_, gy_, goal_bias_;
+};
+
+/// OMPL's path simplifier with its RNG seeded locally.
+class SeededSimplifier final : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, const ob::GoalPtr& goal, const ob::OptimizationObjectivePtr& obj,
+                   std::uint32_t seed)
+      : og::PathSimplifier(si, goal, obj) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+/// Path length weighted by inverse clearance: cost of a motion = ∫ (1 + w / max(c(s), 1 cm)) ds,
+/// integrated with the midpoint rule at `step_m`.
+class LengthClearanceObjective final : public ob::OptimizationObjective {
+ public:
+  LengthClearanceObjective(const ob::SpaceInformationPtr& si, const ClearanceField& field, double weight_m,
+                           double step_m)
+      : ob::OptimizationObjective(si), field_(field), weight_m_(weight_m), step_m_(step_m) {
+    description_ = "path length + clearance";
+    setCostThreshold(ob::Cost(0.0));  // never "satisfied": RRT* spends its whole budget
+  }
+  ob::Cost stateCost(const ob::State*) const override { return identityCost(); }
+  ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
+    const double* a = xy(s1);
+    const double* b = xy(s2);
+    const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+    const int n = std::max(1, static_cast<int>(std::ceil(length / step_m_)));
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double t = (i + 0.5) / n;
+      const double c = field_.clearanceAt(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+      sum += 1.0 + weight_m_ / std::max(c, kClearanceFloorM);
+    }
+    return ob::Cost(sum * length / n);
+  }
+  ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
+    return ob::Cost(si_->distance(s1, s2));  // admissible: every metre costs at least 1
+  }
+
+ private:
+  const ClearanceField& field_;
+  double weight_m_, step_m_;
+};
+
+void requireFinitePositive(double value, const char* field) {
+  if (!std::isfinite(value) || value <= 0.0)
+    throw LogicError(std::string("OmplPlannerOptions.") + field + " must be positive and finite, got " +
+                     std::to_string(value));
+}
+
+struct Box {
+  double x0, y0, x1, y1;
+};
+
+std::vector<Waypoint> densify(const std::vector<Waypoint>& in, double spacing_m) {
+  std::vector<Waypoint> out;
+  if (in.empty()) return out;
+  out.push_back(in.front());
+  for (std::size_t i = 1; i < in.size(); ++i) {
+    const Waypoint a = in[i - 1], b = in[i];
+    const double length = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
+    const int n = std::max(1, static_cast<int>(std::ceil(length / spacing_m - 1e-9)));
+    for (int k = 1; k < n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      out.push_back({a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m)});
+    }
+    out.push_back(b);
+  }
+  return out;
+}
+
+}  // namespace
+
+OmplPlannerOptions OmplPlannerOptions::coarse() {
+  OmplPlannerOptions o;
+  o.setup = OmplSetup::Coarse;
+  o.inflation_m = 0.30;
+  o.check_step_cells = 1.0;
+  o.max_iterations = 20000;
+  o.range_m = 4.0;
+  o.goal_bias = 0.0;
+  o.waypoint_spacing_m = 1.0;
+  return o;
+}
+
+OmplPlannerOptions OmplPlannerOptions::fine() {
+  OmplPlannerOptions o;
+  o.setup = OmplSetup::Fine;
+  o.inflation_m = 0.05;
+  o.check_step_cells = 0.25;
+  o.max_iterations = 3000;
+  o.range_m = 1.5;
+  o.goal_bias = 0.05;
+  o.clearance_weight_m = 0.3;
+  o.waypoint_spacing_m = 0.5;
+  return o;
+}
+
+void OmplPlannerOptions::validate() const {
+  requireFinitePositive(robot_radius_m, "robot_radius_m");
+  if (!std::isfinite(inflation_m) || inflation_m < 0.0)
+    throw LogicError("OmplPlannerOptions.inflation_m must be finite and >= 0, got " + std::to_string(inflation_m));
+  requireFinitePositive(check_step_cells, "check_step_cells");
+  if (max_iterations == 0) throw LogicError("OmplPlannerOptions.max_iterations must be > 0");
+  requireFinitePositive(range_m, "range_m");
+  if (!std::isfinite(goal_bias) || goal_bias < 0.0 || goal_bias >= 1.0)
+    throw LogicError("OmplPlannerOptions.goal_bias must be in [0, 1), got " + std::to_string(goal_bias));
+  if (!std::isfinite(clearance_weight_m) || clearance_weight_m < 0.0)
+    throw LogicError("OmplPlannerOptions.clearance_weight_m must be finite and >= 0, got " +
+                     std::to_string(clearance_weight_m));
+  if (!std::isfinite(planning_margin_m))
+    throw LogicError("OmplPlannerOptions.planning_margin_m must be finite, got " + std::to_string(planning_margin_m));
+  requireFinitePositive(waypoint_spacing_m, "waypoint_spacing_m");
+  if (cells.occupied_threshold < 1 || cells.occupied_threshold > 100)
+    throw LogicError("OmplPlannerOptions.cells.occupied_threshold must be in [1, 100], got " +
+                     std::to_string(cells.occupied_threshold));
+}
+
+OmplPlanner::OmplPlanner(OmplPlannerOptions options) : options_(options) {
+  options_.validate();
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+}
+
+std::string_view OmplPlanner::name() const { return options_.setup == OmplSetup::Coarse ? "coarse" : "fine"; }
+
+PlanResult OmplPlanner::plan(const world::OccupancyGrid& map, const PlanRequest& request) const {
+  if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) || !std::isfinite(request.goal.x_m) ||
+      !std::isfinite(request.goal.y_m))
+    throw LogicError("OmplPlanner::plan: start and goal must be finite");
+  const ClearanceField field(map, options_.cells, request.is_critical);
+  return plan(field, request);
+}
+
+PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& request) const {
+  const auto& g = field.geometry();
+  const double res = g.resolution_m;
+  const double r = options_.robot_radius_m;
+  const double max_step = 2.0 * (r - kCrossingBoundCells * res);
+  if (max_step <= 0.0)
+    throw LogicError("OmplPlanner: robot_radius_m " + std::to_string(r) + " is too small for a " +
+                     std::to_string(res) + " m grid (needs > " + std::to_string(kCrossingBoundCells * res) +
+                     " m so that motions cannot cross obstacle cells)");
+  if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) || !std::isfinite(request.goal.x_m) ||
+      !std::isfinite(request.goal.y_m))
+    throw LogicError("OmplPlanner::plan: start and goal must be finite");
+  const double step = std::min(options_.check_step_cells * res, 0.95 * max_step);
+
+  PlanResult result;
+  auto fail = [&result](PlanStatus status) {
+    result.status = status;
+    return result;
+  };
+  const double sx = request.start.x_m, sy = request.start.y_m;
+  const double gx = request.goal.x_m, gy = request.goal.y_m;
+  if (!field.contains(sx, sy)) return fail(PlanStatus::StartOffMap);
+  const double cs = field.clearanceAt(sx, sy);
+  if (cs < r) return fail(PlanStatus::StartInCollision);
+  if (!field.contains(gx, gy)) return fail(PlanStatus::GoalOffMap);
+  const double cg = field.clearanceAt(gx, gy);
+  if (cg < r) return fail(PlanStatus::GoalInCollision);
+
+  const Requirement req{r, r + options_.inflation_m, sx, sy, cs, gx, gy, cg};
+  const Box whole{g.origin_x_m, g.origin_y_m, g.origin_x_m + g.width * res, g.origin_y_m + g.height * res};
+  std::vector<Box> attempts;
+  if (options_.planning_margin_m > 0.0) {
+    const double m = options_.planning_margin_m;
+    const Box local{std::max(whole.x0, std::min(sx, gx) - m), std::max(whole.y0, std::min(sy, gy) - m),
+                    std::min(whole.x1, std::max(sx, gx) + m), std::min(whole.y1, std::max(sy, gy) + m)};
+    attempts.push_back(local);
+    if (local.x0 > whole.x0 || local.y0 > whole.y0 || local.x1 < whole.x1 || local.y1 < whole.y1)
+      attempts.push_back(whole);
+  } else {
+    attempts.push_back(whole);
+  }
+
+  const bool fine = options_.setup == OmplSetup::Fine;
+  for (std::size_t attempt = 0; attempt < attempts.size(); ++attempt) {
+    const Box& box = attempts[attempt];
+    auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+    ob::RealVectorBounds bounds(2);
+    bounds.setLow(0, box.x0);
+    bounds.setHigh(0, box.x1);
+    bounds.setLow(1, box.y0);
+    bounds.setHigh(1, box.y1);
+    space->setBounds(bounds);
+    const std::uint64_t attempt_seed = splitmix64(request.seed + 0x51ED * (attempt + 1));
+    auto sampler_count = std::make_shared<std::uint64_t>(0);
+    const double goal_bias = fine ? options_.goal_bias : 0.0;
+    space->setStateSamplerAllocator([attempt_seed, sampler_count, gx, gy, goal_bias](const ob::StateSpace* s) {
+      return std::make_shared<SeededSampler>(s, subSeed(attempt_seed, ++*sampler_count), gx, gy, goal_bias);
+    });
+
+    auto si = std::make_shared<ob::SpaceInformation>(space);
+    si->setStateValidityChecker(std::make_shared<FieldValidityChecker>(si, field, req));
+    si->setStateValidityCheckingResolution(step / space->getMaximumExtent());
+    si->setup();
+
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
+    start[0] = sx;
+    start[1] = sy;
+    goal[0] = gx;
+    goal[1] = gy;
+    pdef->setStartAndGoalStates(start, goal, 1e-9);
+    ob::OptimizationObjectivePtr objective;
+    if (fine) {
+      objective = std::make_shared<LengthClearanceObjective>(si, field, options_.clearance_weight_m, res);
+      pdef->setOptimizationObjective(objective);
+    }
+
+    ob::PlannerPtr planner;
+    if (fine) {
+      auto rrt_star = std::make_shared<og::RRTstar>(si);
+      rrt_star->setRange(options_.range_m);
+      rrt_star->setGoalBias(0.0);  // the seeded sampler biases instead (RRT*'s own RNG is process-seeded)
+      planner = rrt_star;
+    } else {
+      auto rrt_connect = std::make_shared<og::RRTConnect>(si);
+      rrt_connect->setRange(options_.range_m);
+      planner = rrt_connect;
+    }
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+
+    std::uint64_t iterations = 0;
+    const std::uint64_t budget = options_.max_iterations;
+    const ob::PlannerTerminationCondition ptc([&iterations, budget] { return ++iterations > budget; });
+    const ob::PlannerStatus status = planner->solve(ptc);
+    result.iterations += std::min(iterations, budget);
+    if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) continue;
+
+    og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
+    SeededSimplifier simplifier(si, pdef->getGoal(), objective, subSeed(attempt_seed, 0xC0FFEE));
+    if (fine) {
+      simplifier.shortcutPath(path);  // cost-aware: keeps the clearance the objective bought
+    } else {
+      simplifier.reduceVertices(path);
+      simplifier.shortcutPath(path);
+      simplifier.reduceVertices(path);
+    }
+
+    std::vector<Waypoint> vertices;
+    vertices.reserve(path.getStateCount());
+    for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+      const double* p = xy(path.getState(i));
+      vertices.push_back({p[0], p[1]});
+    }
+    // The endpoints are exactly the request's (OMPL copies them), but make it explicit.
+    vertices.front() = {sx, sy};
+    vertices.back() = {gx, gy};
+    result.path = densify(vertices, options_.waypoint_spacing_m);
+    result.length_m = pathLength(result.path);
+    double min_clearance = field.clearanceAt(sx, sy);
+    for (std::size_t i = 1; i < result.path.size(); ++i) {
+      const Waypoint a = result.path[i - 1], b = result.path[i];
+      const double length = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
+      const int n = std::max(1, static_cast<int>(std::ceil(length / (0.25 * res))));
+      for (int k = 1; k <= n; ++k) {
+        const double t = static_cast<double>(k) / n;
+        min_clearance = std::min(min_clearance, field.clearanceAt(a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m)));
+      }
+    }
+    result.min_clearance_m = min_clearance;
+    result.status = PlanStatus::Solved;
+    return result;
+  }
+  result.status = PlanStatus::NoPathFound;
+  return result;
+}
+
+bool seedOmplProcessOnce(std::uint32_t seed) {
+  static std::atomic<bool> done{false};
+  bool expected = false;
+  if (!done.compare_exchange_strong(expected, true)) return false;
+  ompl::RNG::setSeed(seed);
+  return true;
+}
+
+}  // namespace ctxsar::robot
