@@ -72,12 +72,13 @@ void printTable(std::ostream& out, const StatsArgs& args, const experiment::TwoS
   out << buf;
   const std::string trimmed = "without A[" + std::to_string(a.grubbs.index) + "] and B[" +
                               std::to_string(b.grubbs.index) + "]";
-  std::snprintf(buf, sizeof buf, "%-34s %10.4f %10.4f %10.4f\n", trimmed.c_str(),
-                r.welch_trimmed.t, r.welch_trimmed.df, r.welch_trimmed.p);
+  std::snprintf(buf, sizeof buf, "%-34s %10.4f %10.4f %10.4f\n", trimmed.c_str(), r.welch_trimmed.t,
+                r.welch_trimmed.df, r.welch_trimmed.p);
   out << buf;
   if (a.lilliefors.samples > 0) {
     out << "\nLilliefors Monte Carlo: " << a.lilliefors.samples
-        << " simulated normal samples of each size, std::mt19937_64 seed " << a.lilliefors.seed << "\n";
+        << " simulated normal samples of each size, std::mt19937_64 seed " << a.lilliefors.seed
+        << "\n";
   }
 }
 
@@ -86,7 +87,8 @@ int runStats(const StatsArgs& args) {
   const std::vector<double> b = experiment::readSampleFile(args.b);
   for (const auto& [values, file] : {std::pair{&a, &args.a}, std::pair{&b, &args.b}}) {
     if (experiment::describe(*values).sd == 0.0) {
-      throw InputError(*file, 0, "all values are equal: Lilliefors, Grubbs and Welch need a spread");
+      throw InputError(*file, 0,
+                       "all values are equal: Lilliefors, Grubbs and Welch need a spread");
     }
   }
   const experiment::TwoSampleReport report = experiment::compareSamples(

@@ -24,9 +24,9 @@ void requireSize(std::span<const double> x, std::size_t at_least, const char* wh
   }
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) {
-      throw InputError("", 0,
-                       std::string(what) + ": value " + std::to_string(i + 1) +
-                           " is not a finite number");
+      throw InputError(
+          "", 0,
+          std::string(what) + ": value " + std::to_string(i + 1) + " is not a finite number");
     }
   }
 }
@@ -48,7 +48,8 @@ double variance(std::span<const double> x) {
 
 void requireSpread(double sd, const char* what) {
   if (!(sd > 0.0)) {
-    throw InputError("", 0, std::string(what) + ": all values are equal (sd = 0), the test is undefined");
+    throw InputError("", 0,
+                     std::string(what) + ": all values are equal (sd = 0), the test is undefined");
   }
 }
 
@@ -81,9 +82,9 @@ double dallalWilkinsonP(double d, std::size_t n_values) {
     kd = d * std::pow(n / 100.0, 0.49);
     nd = 100.0;
   }
-  const double p = std::exp(-7.01256 * kd * kd * (nd + 2.78019) +
-                            2.99587 * kd * std::sqrt(nd + 2.78019) - 0.122119 +
-                            0.974598 / std::sqrt(nd) + 1.67997 / nd);
+  const double p =
+      std::exp(-7.01256 * kd * kd * (nd + 2.78019) + 2.99587 * kd * std::sqrt(nd + 2.78019) -
+               0.122119 + 0.974598 / std::sqrt(nd) + 1.67997 / nd);
   if (p <= 0.1) return p;
   const double z = (std::sqrt(n) - 0.01 + 0.85 / std::sqrt(n)) * d;
   double q = 0.0;

@@ -5,7 +5,9 @@
 namespace ctxsar::experiment {
 namespace {
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 nlohmann::json sampleJson(const SampleReport& s) {
   return {{"n", s.stats.n},
@@ -29,9 +31,7 @@ nlohmann::json sampleJson(const SampleReport& s) {
             {"p", s.grubbs.p}}}};
 }
 
-nlohmann::json welchJson(const WelchResult& w) {
-  return {{"t", w.t}, {"df", w.df}, {"p", w.p}};
-}
+nlohmann::json welchJson(const WelchResult& w) { return {{"t", w.t}, {"df", w.df}, {"p", w.p}}; }
 
 }  // namespace
 

@@ -19,10 +19,10 @@ namespace ctxsar::experiment {
 
 /// Descriptive statistics of one sample.
 struct SampleStats {
-  std::size_t n = 0;   ///< number of values
-  double mean = 0.0;   ///< arithmetic mean
-  double mad = 0.0;    ///< mean absolute deviation around the mean, divided by n
-  double sd = 0.0;     ///< standard deviation with the n - 1 denominator
+  std::size_t n = 0;  ///< number of values
+  double mean = 0.0;  ///< arithmetic mean
+  double mad = 0.0;   ///< mean absolute deviation around the mean, divided by n
+  double sd = 0.0;    ///< standard deviation with the n - 1 denominator
 };
 
 /// Mean, mean absolute deviation and standard deviation of `x`.
@@ -55,8 +55,8 @@ struct LillieforsResult {
   /// The analytic approximation of R's nortest::lillie.test: Dallal & Wilkinson (1986) when it
   /// gives p <= 0.1, otherwise Stephens' (1974) polynomial in the modified statistic.
   double p_dallal_wilkinson = 0.0;
-  std::size_t samples = 0;   ///< simulated samples behind p_monte_carlo
-  std::uint64_t seed = 0;    ///< seed behind p_monte_carlo
+  std::size_t samples = 0;  ///< simulated samples behind p_monte_carlo
+  std::uint64_t seed = 0;   ///< seed behind p_monte_carlo
 };
 
 /// Lilliefors' test of `x`.

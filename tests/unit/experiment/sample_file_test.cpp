@@ -20,7 +20,8 @@ class SampleFileTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::path(::testing::TempDir()) /
-           ("ctxsar_sample_file_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("ctxsar_sample_file_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -52,7 +53,8 @@ TEST_F(SampleFileTest, ReadsThePaperColumns) {
   EXPECT_EQ(readSampleFile(kData / "paper_nc_15min.txt"),
             (std::vector<double>{10723.23, 6641.47, 4426.9, 7342.63, 9341.5, 7968.27, 6103.77,
                                  4935.9, 8267.7, 6088.57}));
-  for (const char* name : {"paper_c_5min.txt", "paper_c_10min.txt", "paper_nc_5min.txt", "paper_nc_10min.txt"}) {
+  for (const char* name :
+       {"paper_c_5min.txt", "paper_c_10min.txt", "paper_nc_5min.txt", "paper_nc_10min.txt"}) {
     EXPECT_EQ(readSampleFile(kData / name).size(), 10u) << name;
   }
 }
@@ -66,11 +68,13 @@ TEST_F(SampleFileTest, BadLineNamesFileLineAndText) {
   const InputError e = errorOf("1\n2\n# c\n\nabc\n3\n");
   EXPECT_EQ(e.line(), 5);
   EXPECT_EQ(e.message(), "expected a number, got 'abc'");
-  EXPECT_NE(std::string(e.what()).find("sample.txt:5: expected a number, got 'abc'"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("sample.txt:5: expected a number, got 'abc'"),
+            std::string::npos);
 }
 
 TEST_F(SampleFileTest, RejectsPartialNumbersAndNonFiniteValues) {
-  for (const char* bad : {"3.0 m2", "1,5", "12abc", "nan", "inf", "-inf", "+-1", "+", "1 2", "0x10"}) {
+  for (const char* bad :
+       {"3.0 m2", "1,5", "12abc", "nan", "inf", "-inf", "+-1", "+", "1 2", "0x10"}) {
     const InputError e = errorOf(std::string("1\n2\n") + bad + "\n4\n");
     EXPECT_EQ(e.line(), 3) << bad;
     EXPECT_EQ(e.message(), "expected a number, got '" + std::string(bad) + "'");

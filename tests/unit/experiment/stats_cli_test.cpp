@@ -38,12 +38,13 @@ std::string quote(const std::string& s) {
 /// Runs `ctxsar <args>` with stdout and stderr captured in files.
 Result ctxsar(const std::string& args) {
   const auto dir = std::filesystem::path(::testing::TempDir()) /
-                   ("ctxsar_stats_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+                   ("ctxsar_stats_cli_" +
+                    std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   std::filesystem::create_directories(dir);
   const auto out = dir / "stdout";
   const auto err = dir / "stderr";
-  const std::string command = quote(CTXSAR_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" +
-                              quote(err.string());
+  const std::string command =
+      quote(CTXSAR_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
   const int status = std::system(command.c_str());
   Result r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -56,7 +57,8 @@ Result ctxsar(const std::string& args) {
 std::string data(const char* name) { return quote((kData / name).string()); }
 
 TEST(StatsCli, JsonOnThePaperFifteenMinuteColumns) {
-  const Result r = ctxsar("stats " + data("paper_c_15min.txt") + " " + data("paper_nc_15min.txt") + " --json");
+  const Result r =
+      ctxsar("stats " + data("paper_c_15min.txt") + " " + data("paper_nc_15min.txt") + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -87,7 +89,8 @@ TEST(StatsCli, JsonOnThePaperFifteenMinuteColumns) {
 }
 
 TEST(StatsCli, JsonIsDeterministic) {
-  const std::string args = "stats " + data("paper_c_10min.txt") + " " + data("paper_nc_10min.txt") + " --json";
+  const std::string args =
+      "stats " + data("paper_c_10min.txt") + " " + data("paper_nc_10min.txt") + " --json";
   const Result first = ctxsar(args);
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_EQ(ctxsar(args).out, first.out);
@@ -96,14 +99,16 @@ TEST(StatsCli, JsonIsDeterministic) {
 TEST(StatsCli, TableIsReadable) {
   const Result r = ctxsar("stats " + data("paper_c_15min.txt") + " " + data("paper_nc_15min.txt"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* text : {"mean", "8730.6800", "Grubbs G", "1.6288", "0.4192", "Welch", "without A[4] and B[1]"}) {
+  for (const char* text :
+       {"mean", "8730.6800", "Grubbs G", "1.6288", "0.4192", "Welch", "without A[4] and B[1]"}) {
     EXPECT_NE(r.out.find(text), std::string::npos) << text << "\n" << r.out;
   }
   EXPECT_FALSE(nlohmann::json::accept(r.out));
 }
 
 TEST(StatsCli, NonNumericLineIsExit2WithFileAndLine) {
-  const Result r = ctxsar("stats " + data("bad_word.txt") + " " + data("paper_nc_15min.txt") + " --json");
+  const Result r =
+      ctxsar("stats " + data("bad_word.txt") + " " + data("paper_nc_15min.txt") + " --json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_NE(r.err.find("bad_word.txt:5: expected a number, got 'abc'"), std::string::npos) << r.err;
@@ -112,17 +117,20 @@ TEST(StatsCli, NonNumericLineIsExit2WithFileAndLine) {
 TEST(StatsCli, NumberWithUnitIsExit2) {
   const Result r = ctxsar("stats " + data("paper_c_15min.txt") + " " + data("bad_unit.txt"));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("bad_unit.txt:3: expected a number, got '3.0 m2'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad_unit.txt:3: expected a number, got '3.0 m2'"), std::string::npos)
+      << r.err;
 }
 
 TEST(StatsCli, FewerThanThreeValuesIsExit2) {
   const Result r = ctxsar("stats " + data("too_few.txt") + " " + data("paper_nc_15min.txt"));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("too_few.txt: expected at least 3 numbers, got 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("too_few.txt: expected at least 3 numbers, got 2"), std::string::npos)
+      << r.err;
 }
 
 TEST(StatsCli, ConstantSampleIsExit2NamingTheFile) {
-  const Result r = ctxsar("stats " + data("paper_c_15min.txt") + " " + data("constant.txt") + " --json");
+  const Result r =
+      ctxsar("stats " + data("paper_c_15min.txt") + " " + data("constant.txt") + " --json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_NE(r.err.find("constant.txt: all values are equal"), std::string::npos) << r.err;

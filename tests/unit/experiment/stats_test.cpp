@@ -18,12 +18,12 @@ namespace {
 // Table 5, explored area (m²). C: context-based system, NC: context-free system.
 const std::vector<double> kC5 = {7146.27, 7613.97, 6918.8,  4502.93, 5657.4,
                                  6753.07, 6663.03, 6287.63, 3908.43, 7602.77};
-const std::vector<double> kC10 = {10164.5, 8538.87, 7589,    5686.27, 8160.17,
-                                  8109.8,  9232.87, 6943.8,  4627.73, 10395.73};
+const std::vector<double> kC10 = {10164.5, 8538.87, 7589,   5686.27, 8160.17,
+                                  8109.8,  9232.87, 6943.8, 4627.73, 10395.73};
 const std::vector<double> kC15 = {10276.7, 8541.6,   7589,    5947.27, 8766.03,
                                   8109.8,  11071.57, 7520.93, 8094.13, 11389.77};
-const std::vector<double> kNC5 = {5692.4,  6562.4,  3134.07, 7055.73, 6437.57,
-                                  7960.6,  5908.93, 4934.7,  6730.97, 6084.87};
+const std::vector<double> kNC5 = {5692.4, 6562.4,  3134.07, 7055.73, 6437.57,
+                                  7960.6, 5908.93, 4934.7,  6730.97, 6084.87};
 const std::vector<double> kNC10 = {10030.2, 6641.47, 3721.5, 7342.63, 6853.93,
                                    7968.27, 6103.77, 4935.9, 8267.7,  6088.57};
 const std::vector<double> kNC15 = {10723.23, 6641.47, 4426.9, 7342.63, 9341.5,
@@ -58,7 +58,7 @@ TEST(Describe, PaperAverageRowIsMeanAndMadWithTheCDeviationsOf5And15MinSwapped) 
   EXPECT_NEAR(describe(kC10).mean, 7944.87, 5e-3);
   EXPECT_NEAR(describe(kC15).mean, 8730.68, 5e-3);
   EXPECT_NEAR(describe(kC10).mad, 1386.54, 5e-3);
-  EXPECT_NEAR(describe(kC5).mad, 973.06, 1e-2);  // printed under 15 min (973.066, truncated)
+  EXPECT_NEAR(describe(kC5).mad, 973.06, 1e-2);    // printed under 15 min (973.066, truncated)
   EXPECT_NEAR(describe(kC15).mad, 1316.27, 5e-3);  // printed under 5 min
   EXPECT_GT(std::abs(describe(kC15).mad - 973.06), 300.0);
   EXPECT_GT(std::abs(describe(kC15).sd - 973.06), 700.0);  // nor is it the sd
@@ -164,11 +164,13 @@ TEST(Welch, ReproducesThePaperAfterRemovingC4AndNC1) {
 
 TEST(Welch, TAndDegreesOfFreedomByHand) {
   // means 3 and 6, variances 2.5 and 10: t = -3 / sqrt(0.5 + 2), df = 2.5² / (0.5²/4 + 2²/4).
-  const WelchResult w = welch(std::vector<double>{1, 2, 3, 4, 5}, std::vector<double>{2, 4, 6, 8, 10});
+  const WelchResult w =
+      welch(std::vector<double>{1, 2, 3, 4, 5}, std::vector<double>{2, 4, 6, 8, 10});
   EXPECT_NEAR(w.t, -3.0 / std::sqrt(2.5), 1e-12);
   EXPECT_NEAR(w.df, 6.25 / (0.0625 + 1.0), 1e-12);
   EXPECT_NEAR(w.p, 0.1075, 5e-4);  // R: t.test(1:5, c(2,4,6,8,10)) gives p-value = 0.1075
-  const WelchResult swapped = welch(std::vector<double>{2, 4, 6, 8, 10}, std::vector<double>{1, 2, 3, 4, 5});
+  const WelchResult swapped =
+      welch(std::vector<double>{2, 4, 6, 8, 10}, std::vector<double>{1, 2, 3, 4, 5});
   EXPECT_DOUBLE_EQ(swapped.t, -w.t);
   EXPECT_DOUBLE_EQ(swapped.p, w.p);
 }
@@ -264,8 +266,10 @@ TEST(CompareSamples, IsThePaperAnalysis) {
 TEST(CompareSamples, JsonHasTheContractKeys) {
   const nlohmann::json j = toJson(compareSamples(kC15, kNC15));
   for (const char* s : {"a", "b"}) {
-    for (const char* k : {"n", "mean", "mad", "sd", "lilliefors_p"}) EXPECT_TRUE(j[s].contains(k)) << s << "." << k;
-    for (const char* k : {"index", "value", "G", "U", "p"}) EXPECT_TRUE(j[s]["grubbs"].contains(k)) << k;
+    for (const char* k : {"n", "mean", "mad", "sd", "lilliefors_p"})
+      EXPECT_TRUE(j[s].contains(k)) << s << "." << k;
+    for (const char* k : {"index", "value", "G", "U", "p"})
+      EXPECT_TRUE(j[s]["grubbs"].contains(k)) << k;
   }
   for (const char* s : {"welch", "welch_trimmed"}) {
     for (const char* k : {"t", "df", "p"}) EXPECT_TRUE(j[s][k].is_number()) << s << "." << k;
