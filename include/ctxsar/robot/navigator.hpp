@@ -1,0 +1,186 @@
+#pragma once
+/// @file
+/// The navigator S module (paper §4.2, Table 2 module "Navigator"): plans on the robot's own
+/// occupancy grid with the coarse or the fine OMPL setup (MOTION_PLANNER), follows the path
+/// within MAX_SPEED and MAX_JOG, and reports stalls and planning failures as typed statuses. It
+/// knows nothing about Prolog or rules: its parameters arrive as numbers and enums.
+
+#include <ctxsar/robot/laser_scan.hpp>  // Pose2D
+#include <ctxsar/robot/ompl_planner.hpp>
+#include <ctxsar/robot/path_follower.hpp>
+#include <ctxsar/robot/path_planner.hpp>
+#include <ctxsar/robot/stall_monitor.hpp>
+#include <ctxsar/world/nav2_map.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string_view>
+#include <vector>
+
+namespace ctxsar::robot {
+
+/// Table 2, MOTION_PLANNER.
+enum class MotionPlanner {
+  Coarse,  ///< coarsePlanner: fast, wide berth; on a stall it replans the same way and pushes on
+  Fine,    ///< finePlanner: slow, close clearance; on a stall it backs up and replans around
+};
+/// "coarsePlanner" / "finePlanner" (the rule language's names).
+std::string_view toString(MotionPlanner planner);
+
+/// The parameters the context layer sets (through Tc/d) each context cycle.
+struct NavigatorParams {
+  MotionPlanner motion_planner = MotionPlanner::Coarse;
+  double max_speed_mps = 0.6;  ///< MAX_SPEED: bound on |v|
+  double max_jog_radps = 0.8;  ///< MAX_JOG: bound on |ω|, the rotational speed
+  /// Throws ctxsar::LogicError unless both limits are positive and finite.
+  void validate() const;
+};
+
+/// Construction-time options; docs/navigation.md gives the rationale of every default.
+struct NavigatorOptions {
+  OmplPlannerOptions coarse = OmplPlannerOptions::coarse();
+  OmplPlannerOptions fine = OmplPlannerOptions::fine();
+  PathFollowerOptions follower;
+  StallMonitorOptions stall;
+  /// After a failed plan the navigator stands still and retries this often.
+  double replan_retry_period_s = 1.0;
+  /// While stalled, the recovery of the current setup (coarse: replan the same way; fine: the
+  /// back-up manoeuvre) is repeated this often.
+  double recovery_period_s = 3.0;
+  /// Fine recovery: back up this far (or for backup_timeout_s) at backup_speed_mps (capped by
+  /// max speed), then replan from a start shifted sideways by recovery_shift_m, alternating sides.
+  double backup_distance_m = 0.3;
+  double backup_speed_mps = 0.15;
+  double backup_timeout_s = 3.0;
+  double recovery_shift_m = 0.3;
+  /// Fine recovery: the spot just ahead of a stall becomes a remembered obstacle of this radius
+  /// (the thing the robot pushed into is often below the laser); at most max_stall_obstacles
+  /// are kept (oldest forgotten first).
+  double stall_obstacle_radius_m = 0.15;
+  std::size_t max_stall_obstacles = 32;
+  /// Seeds the navigator's generator, which draws one seed per planning request.
+  std::uint64_t seed = 1;
+
+  /// Validates every nested option struct and field; throws ctxsar::LogicError naming it.
+  void validate() const;
+};
+
+/// What the navigator is doing.
+enum class NavStatus {
+  Idle,         ///< no goal
+  Following,    ///< following a path (or backing up) and making progress
+  GoalReached,  ///< the last waypoint was reached; the command is (0, 0) until a new goal
+  Stalled,      ///< commanded motion, no progress for stall_timeout_s: the rule symbol robotStalled
+  PlanFailed,   ///< the last plan failed (see NavigatorOutput::plan_status); standing still
+};
+std::string_view toString(NavStatus status);
+
+/// What the navigator did this step about a stall.
+enum class Recovery {
+  None,
+  PushReplan,     ///< coarse: replanned from where it is stuck, the same way
+  BackingUp,      ///< fine: reversing away from the stall
+  ShiftedReplan,  ///< fine: replanned from a sideways-shifted start, avoiding the stall spot
+};
+std::string_view toString(Recovery recovery);
+
+/// One step's result.
+struct NavigatorOutput {
+  VelocityCommand command;                   ///< bounded by the current NavigatorParams
+  NavStatus status = NavStatus::Idle;
+  PlanStatus plan_status = PlanStatus::Solved;  ///< of the last planning attempt
+  Recovery recovery = Recovery::None;
+  bool replanned = false;                    ///< a new path was adopted in this step
+};
+
+/// Owned and stepped by the S loop's thread; the const getters may be called concurrently with
+/// each other, not with update(), setGoal() or setParams().
+class Navigator {
+ public:
+  /// Uses OmplPlanners built from options.coarse and options.fine. Throws ctxsar::LogicError
+  /// on invalid options.
+  explicit Navigator(NavigatorOptions options = {});
+  /// Uses the given planners (owned), e.g. fakes in tests. robot_radius_m and the like are still
+  /// read from options.coarse / options.fine. Throws ctxsar::LogicError on invalid options or a
+  /// null planner.
+  Navigator(NavigatorOptions options, std::unique_ptr<PathPlanner> coarse, std::unique_ptr<PathPlanner> fine);
+
+  /// Takes effect at the next update(). A change of motion_planner replans with the new setup.
+  /// Throws ctxsar::LogicError on invalid params (the previous ones stay).
+  void setParams(const NavigatorParams& params);
+  const NavigatorParams& params() const { return params_; }
+
+  /// A new goal (world frame); planned at the next update(). Throws ctxsar::LogicError when it
+  /// is not finite.
+  void setGoal(const Waypoint& goal);
+  /// Drops the goal and the path; the next update() commands (0, 0).
+  void cancel();
+  std::optional<Waypoint> goal() const { return goal_; }
+
+  /// One S step. `pose` is the robot's pose at `t_s` (simulated seconds, non-decreasing) as the
+  /// simulator or the localizer feeds it back; `map` is the robot's own grid (borrowed for the
+  /// call); `is_critical` marks extra cells to avoid (may be empty). Plans when needed,
+  /// checks the remaining path against the map, detects stalls, runs the recovery of the current
+  /// MOTION_PLANNER and returns the command. Throws ctxsar::LogicError on a non-finite pose or
+  /// time, time going backwards, or a grid the planners reject (see OmplPlanner::plan).
+  NavigatorOutput update(const Pose2D& pose, double t_s, const world::OccupancyGrid& map,
+                         const CriticalQuery& is_critical = {});
+
+  /// The next unreached waypoint of the current path (the rule function plan(Cur, Next)).
+  std::optional<Waypoint> nextWaypoint() const { return follower_.nextWaypoint(); }
+  /// The unreached part of the current path.
+  std::vector<Waypoint> remainingPath() const { return follower_.remainingPath(); }
+  /// The whole current path (empty without one).
+  const std::vector<Waypoint>& path() const { return follower_.path(); }
+  /// The setup that produced the current path.
+  std::optional<MotionPlanner> pathPlanner() const { return path_planner_; }
+  /// Stall facts for the Td/c layer: stalled(), lastStallTime_s(), lastEscapeTime_s(), …
+  const StallMonitor& stallMonitor() const { return stall_; }
+  bool stalled() const { return stall_.stalled(); }
+  /// Spots remembered by the fine recovery as obstacles (world frame).
+  const std::vector<Waypoint>& stallObstacles() const { return stall_obstacles_; }
+  const NavigatorOutput& lastOutput() const { return last_; }
+  const NavigatorOptions& options() const { return options_; }
+
+ private:
+  enum class Phase { Normal, BackingUp };
+  bool tryPlan(const Pose2D& pose, const world::OccupancyGrid& map, const CriticalQuery& is_critical,
+               bool shifted, bool same_seed, NavigatorOutput& out);
+  bool pathBlocked(const Pose2D& pose, const world::OccupancyGrid& map, const CriticalQuery& is_critical) const;
+  bool nearStallObstacle(double x_m, double y_m) const;
+  const OmplPlannerOptions& setupOptions() const;
+  NavigatorOutput finish(NavigatorOutput out);
+
+  NavigatorOptions options_;
+  std::unique_ptr<PathPlanner> coarse_, fine_;
+  NavigatorParams params_;
+  PathFollower follower_;
+  StallMonitor stall_;
+  std::mt19937_64 rng_;
+
+  std::optional<Waypoint> goal_;
+  std::optional<MotionPlanner> path_planner_;
+  bool need_plan_ = false;
+  bool plan_failed_ = false;
+  double last_plan_attempt_s_ = 0.0;
+  PlanStatus last_plan_status_ = PlanStatus::Solved;
+  std::uint64_t last_seed_ = 0;
+
+  bool was_stalled_ = false;
+  double last_push_s_ = 0.0;
+  int fine_recoveries_in_stall_ = 0;
+  double last_fine_recovery_s_ = 0.0;
+  int shift_sign_ = 1;
+  Phase phase_ = Phase::Normal;
+  Pose2D backup_start_;
+  double backup_start_s_ = 0.0;
+  bool shifted_plan_pending_ = false;
+  std::vector<Waypoint> stall_obstacles_;
+
+  VelocityCommand last_cmd_;
+  NavigatorOutput last_;
+};
+
+}  // namespace ctxsar::robot
