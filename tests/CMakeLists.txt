@@ -23,3 +23,8 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
+
+# plunit tests of the shipped rule files, run through `ctxsar rules test`.
+if(EXISTS ${PROJECT_SOURCE_DIR}/prolog/tests/CMakeLists.txt)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/prolog/tests ${CMAKE_CURRENT_BINARY_DIR}/prolog_tests)
+endif()

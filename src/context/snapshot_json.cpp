@@ -1,0 +1,279 @@
+#include <ctxsar/context/context_source.hpp>
+#include <ctxsar/context/snapshot_json.hpp>
+#include <ctxsar/core/error.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+namespace ctxsar::context {
+namespace {
+
+using nlohmann::json;
+
+// Reads one snapshot with a running JSON pointer, so that every error names the key path.
+class Reader {
+ public:
+  Reader(std::string_view source, int line) : source_(source), line_(line) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw InputError(std::string(source_), line_, path + ": " + what);
+  }
+
+  static std::string shown(const json& v) {
+    std::string s = v.dump();
+    if (s.size() > 40) s = s.substr(0, 37) + "...";
+    return s;
+  }
+
+  double number(const json& v, const std::string& path) const {
+    if (!v.is_number()) fail(path, "expected a number, got " + shown(v));
+    double d = v.get<double>();
+    if (!std::isfinite(d)) fail(path, "expected a finite number");
+    return d;
+  }
+
+  int integer(const json& v, const std::string& path) const {
+    if (!v.is_number_integer()) fail(path, "expected an integer, got " + shown(v));
+    auto i = v.get<std::int64_t>();
+    if (i < INT32_MIN || i > INT32_MAX) fail(path, "integer out of range");
+    return static_cast<int>(i);
+  }
+
+  bool boolean(const json& v, const std::string& path) const {
+    if (!v.is_boolean()) fail(path, "expected true or false, got " + shown(v));
+    return v.get<bool>();
+  }
+
+  const json& array(const json& v, const std::string& path, std::size_t min_size = 0,
+                    std::size_t max_size = SIZE_MAX) const {
+    if (!v.is_array()) fail(path, "expected an array, got " + shown(v));
+    if (v.size() < min_size || v.size() > max_size) {
+      std::string want = min_size == max_size ? std::to_string(min_size)
+                                              : std::to_string(min_size) + ".." +
+                                                    (max_size == SIZE_MAX ? std::string("") : std::to_string(max_size));
+      fail(path, "expected an array of " + want + " elements, got " + std::to_string(v.size()));
+    }
+    return v;
+  }
+
+  Point2 point(const json& v, const std::string& path) const {
+    array(v, path, 2, 2);
+    return {number(v[0], path + "/0"), number(v[1], path + "/1")};
+  }
+
+ private:
+  std::string_view source_;
+  int line_;
+};
+
+int lineOfByte(std::string_view text, std::size_t byte) {
+  byte = std::min(byte, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(byte), '\n'));
+}
+
+template <typename T, typename Less>
+void requireSorted(const Reader& r, const std::vector<T>& v, const std::string& path, Less less) {
+  for (std::size_t i = 1; i < v.size(); ++i)
+    if (less(v[i], v[i - 1])) r.fail(path + "/" + std::to_string(i), "samples must be in time order");
+}
+
+}  // namespace
+
+MapLoader cachingMapLoader() {
+  struct Cache {
+    std::mutex mutex;
+    std::map<std::filesystem::path, std::shared_ptr<const world::AprioriMap>> maps;
+  };
+  auto cache = std::make_shared<Cache>();
+  return [cache](const std::filesystem::path& file) {
+    std::lock_guard lock(cache->mutex);
+    auto& slot = cache->maps[file];
+    if (!slot) slot = std::make_shared<const world::AprioriMap>(world::AprioriMap::load(file));
+    return slot;
+  };
+}
+
+ContextSnapshot parseSnapshot(std::string_view text, std::string_view source,
+                              const std::filesystem::path& base_dir, const MapLoader& loader) {
+  json doc;
+  try {
+    doc = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    if (auto pos = what.find("parse error"); pos != std::string::npos) what = what.substr(pos);
+    throw InputError(std::string(source), lineOfByte(text, e.byte > 0 ? e.byte - 1 : 0), "malformed JSON: " + what);
+  }
+  Reader r(source, 0);
+  if (!doc.is_object()) r.fail("/", "expected a JSON object {\"time\": ..., \"robot_pose\": ..., \"map\": ...}");
+
+  static const char* kKnown[] = {"time",   "map",        "robot_pose", "pose_history", "battery",  "stalls",
+                                 "plan",   "detections", "current_victim", "elevation", "critical", "frontiers"};
+  for (const auto& [key, value] : doc.items()) {
+    (void)value;
+    if (std::find(std::begin(kKnown), std::end(kKnown), key) == std::end(kKnown))
+      r.fail("/" + key, "unknown key (expected one of time, map, robot_pose, pose_history, battery, stalls, plan, "
+                        "detections, current_victim, elevation, critical, frontiers)");
+  }
+  for (const char* required : {"time", "robot_pose", "map"})
+    if (!doc.contains(required)) r.fail(std::string("/") + required, "missing required key");
+
+  ContextSnapshot s;
+  s.time_s = r.number(doc["time"], "/time");
+  const json& pose = r.array(doc["robot_pose"], "/robot_pose", 3, 3);
+  s.robot_pose = {r.number(pose[0], "/robot_pose/0"), r.number(pose[1], "/robot_pose/1"),
+                  r.number(pose[2], "/robot_pose/2")};
+
+  if (!doc["map"].is_string()) r.fail("/map", "expected a path string, got " + Reader::shown(doc["map"]));
+  std::filesystem::path map_path = doc["map"].get<std::string>();
+  if (map_path.is_relative()) map_path = base_dir / map_path;
+  map_path = map_path.lexically_normal();
+  s.map_path = map_path.string();
+  if (loader) {
+    try {
+      s.map = loader(map_path);
+    } catch (const InputError& e) {
+      r.fail("/map", std::string("cannot load the a priori map: ") + e.what());
+    }
+  }
+
+  if (doc.contains("pose_history")) {
+    const json& a = r.array(doc["pose_history"], "/pose_history");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      std::string p = "/pose_history/" + std::to_string(i);
+      r.array(a[i], p, 4, 4);
+      s.pose_history.push_back({r.number(a[i][0], p + "/0"),
+                                {r.number(a[i][1], p + "/1"), r.number(a[i][2], p + "/2"), r.number(a[i][3], p + "/3")}});
+    }
+    requireSorted(r, s.pose_history, "/pose_history", [](auto& a1, auto& b1) { return a1.time_s < b1.time_s; });
+  }
+  if (doc.contains("battery")) {
+    const json& a = r.array(doc["battery"], "/battery");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      std::string p = "/battery/" + std::to_string(i);
+      r.array(a[i], p, 2, 2);
+      double level = r.number(a[i][1], p + "/1");
+      if (level < 0.0 || level > 1.0) r.fail(p + "/1", "a battery level is in [0, 1]");
+      s.battery.push_back({r.number(a[i][0], p + "/0"), level});
+    }
+    requireSorted(r, s.battery, "/battery", [](auto& a1, auto& b1) { return a1.time_s < b1.time_s; });
+  }
+  if (doc.contains("stalls")) {
+    const json& a = r.array(doc["stalls"], "/stalls");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      std::string p = "/stalls/" + std::to_string(i);
+      r.array(a[i], p, 2, 2);
+      StallInterval st{r.number(a[i][0], p + "/0"), std::nullopt};
+      if (!a[i][1].is_null()) {
+        st.to_s = r.number(a[i][1], p + "/1");
+        if (*st.to_s < st.from_s) r.fail(p, "a stall ends after it starts");
+      }
+      s.stalls.push_back(st);
+    }
+  }
+  if (doc.contains("plan")) {
+    const json& a = r.array(doc["plan"], "/plan");
+    for (std::size_t i = 0; i < a.size(); ++i) s.plan.push_back(r.point(a[i], "/plan/" + std::to_string(i)));
+  }
+  if (doc.contains("detections")) {
+    const json& a = r.array(doc["detections"], "/detections");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      std::string p = "/detections/" + std::to_string(i);
+      if (!a[i].is_object()) r.fail(p, "expected {\"id\": N, \"pos\": [x, y], \"z\": h}");
+      for (const char* k : {"id", "pos"})
+        if (!a[i].contains(k)) r.fail(p + "/" + k, "missing required key");
+      Detection d{r.integer(a[i]["id"], p + "/id"), r.point(a[i]["pos"], p + "/pos"), 0.0};
+      if (a[i].contains("z")) d.z_m = r.number(a[i]["z"], p + "/z");
+      if (s.detection(d.id)) r.fail(p + "/id", "duplicate detection id " + std::to_string(d.id));
+      s.detections.push_back(d);
+    }
+  }
+  if (doc.contains("current_victim") && !doc["current_victim"].is_null())
+    s.current_victim = r.integer(doc["current_victim"], "/current_victim");
+  if (doc.contains("elevation")) {
+    const json& e = doc["elevation"];
+    if (!e.is_object()) r.fail("/elevation", "expected {\"small_ramp\": bool, \"big_ramp\": bool, \"hole_ahead\": bool}");
+    for (const auto& [key, value] : e.items()) {
+      if (key == "small_ramp") s.elevation.small_ramp = r.boolean(value, "/elevation/small_ramp");
+      else if (key == "big_ramp") s.elevation.big_ramp = r.boolean(value, "/elevation/big_ramp");
+      else if (key == "hole_ahead") s.elevation.hole_ahead = r.boolean(value, "/elevation/hole_ahead");
+      else r.fail("/elevation/" + key, "unknown key (expected small_ramp, big_ramp, hole_ahead)");
+    }
+  }
+  if (doc.contains("critical")) {
+    const json& a = r.array(doc["critical"], "/critical");
+    for (std::size_t i = 0; i < a.size(); ++i) s.critical.push_back(r.point(a[i], "/critical/" + std::to_string(i)));
+  }
+  if (doc.contains("frontiers")) {
+    const json& a = r.array(doc["frontiers"], "/frontiers");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      std::string p = "/frontiers/" + std::to_string(i);
+      if (!a[i].is_object()) r.fail(p, "expected {\"id\": N, \"pos\": [x, y]}");
+      for (const char* k : {"id", "pos"})
+        if (!a[i].contains(k)) r.fail(p + "/" + k, "missing required key");
+      FrontierInfo f{r.integer(a[i]["id"], p + "/id"), r.point(a[i]["pos"], p + "/pos")};
+      if (s.frontier(f.id)) r.fail(p + "/id", "duplicate frontier id " + std::to_string(f.id));
+      s.frontiers.push_back(f);
+    }
+  }
+  return s;
+}
+
+ContextSnapshot loadSnapshotFile(const std::filesystem::path& file, const MapLoader& loader) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), 0, "cannot open the snapshot file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  auto base = std::filesystem::absolute(file).parent_path();
+  return parseSnapshot(text.str(), file.string(), base, loader);
+}
+
+std::string toJson(const ContextSnapshot& s) {
+  json j;
+  j["time"] = s.time_s;
+  j["map"] = s.map_path;
+  j["robot_pose"] = {s.robot_pose.x_m, s.robot_pose.y_m, s.robot_pose.yaw_rad};
+  if (!s.pose_history.empty()) {
+    auto& a = j["pose_history"] = json::array();
+    for (const auto& p : s.pose_history) a.push_back({p.time_s, p.pose.x_m, p.pose.y_m, p.pose.yaw_rad});
+  }
+  if (!s.battery.empty()) {
+    auto& a = j["battery"] = json::array();
+    for (const auto& b : s.battery) a.push_back({b.time_s, b.level});
+  }
+  if (!s.stalls.empty()) {
+    auto& a = j["stalls"] = json::array();
+    for (const auto& st : s.stalls) a.push_back({st.from_s, st.to_s ? json(*st.to_s) : json(nullptr)});
+  }
+  if (!s.plan.empty()) {
+    auto& a = j["plan"] = json::array();
+    for (const auto& p : s.plan) a.push_back({p.x_m, p.y_m});
+  }
+  if (!s.detections.empty()) {
+    auto& a = j["detections"] = json::array();
+    for (const auto& d : s.detections) a.push_back({{"id", d.id}, {"pos", {d.pos.x_m, d.pos.y_m}}, {"z", d.z_m}});
+  }
+  if (s.current_victim) j["current_victim"] = *s.current_victim;
+  j["elevation"] = {{"small_ramp", s.elevation.small_ramp},
+                    {"big_ramp", s.elevation.big_ramp},
+                    {"hole_ahead", s.elevation.hole_ahead}};
+  if (!s.critical.empty()) {
+    auto& a = j["critical"] = json::array();
+    for (const auto& p : s.critical) a.push_back({p.x_m, p.y_m});
+  }
+  if (!s.frontiers.empty()) {
+    auto& a = j["frontiers"] = json::array();
+    for (const auto& f : s.frontiers) a.push_back({{"id", f.id}, {"pos", {f.pos.x_m, f.pos.y_m}}});
+  }
+  return j.dump();
+}
+
+JsonContextSource::JsonContextSource(const std::filesystem::path& file, const MapLoader& loader)
+    : snapshot_(std::make_shared<const ContextSnapshot>(loadSnapshotFile(file, loader))) {}
+
+}  // namespace ctxsar::context
