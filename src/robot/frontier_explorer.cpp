@@ -37,6 +37,13 @@ double clamp01(double v) { return std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0
 
 }  // namespace
 
+FrontierTerms aprioriTerms(const world::AprioriMap& map) {
+  FrontierTerms t;
+  t.mobility_cost = [&map](double x_m, double y_m) { return mobilityCostOf(map.mobilityAt(x_m, y_m)); };
+  t.victim_value = [&map](double x_m, double y_m) { return victimValueOf(map.victimsAt(x_m, y_m)); };
+  return t;
+}
+
 FrontierExplorer::FrontierExplorer(FrontierExplorerOptions options, FrontierTerms terms)
     : options_(options), terms_(std::move(terms)) {
   const auto& o = options_;

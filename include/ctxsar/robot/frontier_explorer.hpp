@@ -85,6 +85,10 @@ inline double victimValueOf(world::VictimDifficulty v) {
   return 0.5;
 }
 
+/// mobilityCostOf / victimValueOf read from an a priori map. The map is borrowed: it must
+/// outlive every explorer the terms are given to (AprioriMap's const lookups are thread-safe).
+FrontierTerms aprioriTerms(const world::AprioriMap& map);
+
 /// What one cycle found.
 struct ExplorationResult {
   std::vector<Frontier> frontiers;   ///< sorted by id

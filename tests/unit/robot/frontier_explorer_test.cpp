@@ -305,6 +305,28 @@ TEST(FrontierExplorer, IsDeterministic) {
   EXPECT_EQ(r1.goal, r2.goal);
 }
 
+TEST(FrontierExplorer, AprioriTermsReadTheMapsLayers) {
+  const Art a = corridorArt();
+  // Hard mobility and hard victims left of x = 15, easy right of it.
+  world::GridLayer<world::Mobility> mob{a.grid.geometry, {}};
+  world::GridLayer<world::VictimDifficulty> vic{a.grid.geometry, {}};
+  for (int iy = 0; iy < a.grid.geometry.height; ++iy) {
+    for (int ix = 0; ix < a.grid.geometry.width; ++ix) {
+      mob.data.push_back(ix < 15 ? world::Mobility::Hard : world::Mobility::Easy);
+      vic.data.push_back(ix < 15 ? world::VictimDifficulty::Hard : world::VictimDifficulty::Easy);
+    }
+  }
+  const world::AprioriMap map(a.grid, mob, vic, {});
+  FrontierExplorer e(unitOptions(), aprioriTerms(map));
+  const ExplorationResult& r = e.update(a.grid, a.robot_x, a.robot_y);
+  EXPECT_DOUBLE_EQ(nearestTo(r, 10.5)->mobility_cost, 1.0);
+  EXPECT_DOUBLE_EQ(nearestTo(r, 10.5)->victim_value, 0.0);
+  EXPECT_DOUBLE_EQ(nearestTo(r, 34.5)->mobility_cost, 0.0);
+  EXPECT_DOUBLE_EQ(nearestTo(r, 34.5)->victim_value, 1.0);
+  EXPECT_DOUBLE_EQ(mobilityCostOf(world::Mobility::Unknown), 0.5);
+  EXPECT_DOUBLE_EQ(victimValueOf(world::VictimDifficulty::Medium), 0.5);
+}
+
 TEST(FrontierExplorer, RobotOffTheGridFindsNothing) {
   const Art a = corridorArt();
   FrontierExplorer e(unitOptions());
