@@ -1,29 +1,35 @@
+#include <cmath>
+#include <ctxsar/core/error.hpp>
 #include <ctxsar/world/apriori_map.hpp>
 
-#include <ctxsar/core/error.hpp>
-
 #include "nav2_yaml.hpp"
-
-#include <cmath>
 
 namespace ctxsar::world {
 
 std::string_view toAtom(Mobility m) {
   switch (m) {
-    case Mobility::Easy: return "easyMobility";
-    case Mobility::Medium: return "mediumMobility";
-    case Mobility::Hard: return "hardMobility";
-    case Mobility::Unknown: return "unknown";
+    case Mobility::Easy:
+      return "easyMobility";
+    case Mobility::Medium:
+      return "mediumMobility";
+    case Mobility::Hard:
+      return "hardMobility";
+    case Mobility::Unknown:
+      return "unknown";
   }
   return "unknown";
 }
 
 std::string_view toAtom(VictimDifficulty v) {
   switch (v) {
-    case VictimDifficulty::Easy: return "easyIdVictims";
-    case VictimDifficulty::Medium: return "mediumIdVictims";
-    case VictimDifficulty::Hard: return "hardIdVictims";
-    case VictimDifficulty::Unknown: return "unknown";
+    case VictimDifficulty::Easy:
+      return "easyIdVictims";
+    case VictimDifficulty::Medium:
+      return "mediumIdVictims";
+    case VictimDifficulty::Hard:
+      return "hardIdVictims";
+    case VictimDifficulty::Unknown:
+      return "unknown";
   }
   return "unknown";
 }
@@ -45,16 +51,25 @@ GridLayer<Level> contextLayer(const std::filesystem::path& image, const GridGeom
       const std::uint8_t v = gray.at(c);
       Level level = Level::Unknown;
       switch (v) {
-        case 254: level = Level::Easy; break;
-        case 127: level = Level::Medium; break;
-        case 0: level = Level::Hard; break;
-        case 205: level = Level::Unknown; break;
+        case 254:
+          level = Level::Easy;
+          break;
+        case 127:
+          level = Level::Medium;
+          break;
+        case 0:
+          level = Level::Hard;
+          break;
+        case 205:
+          level = Level::Unknown;
+          break;
         default:
           throw InputError(image.string(), 0,
                            std::string(layer_name) + " layer: pixel (" + std::to_string(ix) + ", " +
                                std::to_string(geometry.height - 1 - iy) +
                                ") (column, row from the top-left of the image) has gray value " +
-                               std::to_string(v) + "; expected 254 (easy), 127 (medium), 0 (hard) or 205 (unknown)");
+                               std::to_string(v) +
+                               "; expected 254 (easy), 127 (medium), 0 (hard) or 205 (unknown)");
       }
       out.at(c) = level;
     }
@@ -77,8 +92,8 @@ AprioriMap AprioriMap::load(const std::filesystem::path& yaml_file) {
   const detail::YamlDoc doc = detail::loadYamlFile(absolute);
   detail::requireMap(doc, doc.root, "the a priori map file");
   detail::rejectUnknownKeys(doc, doc.root,
-                            {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode",
-                             "mobility", "victims", "comm_points"},
+                            {"image", "resolution", "origin", "negate", "occupied_thresh",
+                             "free_thresh", "mode", "mobility", "victims", "comm_points"},
                             "the a priori map");
   const Nav2MapMetadata meta = detail::readNav2Keys(doc, doc.root);
   OccupancyGrid occupancy = decodeNav2Map(meta);
@@ -89,7 +104,8 @@ AprioriMap AprioriMap::load(const std::filesystem::path& yaml_file) {
     const YAML::Node node = doc.root[key];
     if (!node.IsDefined() || node.IsNull()) return std::nullopt;
     const std::string name = detail::asString(doc, node, std::string("'") + key + "'");
-    if (name.empty()) doc.fail(node, std::string("'") + key + "' is empty; expected the path of a PGM layer");
+    if (name.empty())
+      doc.fail(node, std::string("'") + key + "' is empty; expected the path of a PGM layer");
     std::filesystem::path path = detail::resolvePath(doc, name);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
@@ -99,7 +115,8 @@ AprioriMap AprioriMap::load(const std::filesystem::path& yaml_file) {
   };
 
   GridLayer<Mobility> mobility = unknownLayer<Mobility>(geometry);
-  if (auto path = layerPath("mobility")) mobility = contextLayer<Mobility>(*path, geometry, reference, "mobility");
+  if (auto path = layerPath("mobility"))
+    mobility = contextLayer<Mobility>(*path, geometry, reference, "mobility");
   GridLayer<VictimDifficulty> victims = unknownLayer<VictimDifficulty>(geometry);
   if (auto path = layerPath("victims")) {
     victims = contextLayer<VictimDifficulty>(*path, geometry, reference, "victims");
@@ -110,16 +127,18 @@ AprioriMap AprioriMap::load(const std::filesystem::path& yaml_file) {
   if (comm.IsDefined() && !comm.IsNull()) {
     if (!comm.IsSequence()) doc.fail(comm, "'comm_points' must be a sequence of [x_m, y_m] points");
     for (std::size_t i = 0; i < comm.size(); ++i) {
-      const std::vector<double> xy =
-          detail::asFiniteVector(doc, comm[i], 2, "comm_points[" + std::to_string(i) + "]", "[x_m, y_m]");
+      const std::vector<double> xy = detail::asFiniteVector(
+          doc, comm[i], 2, "comm_points[" + std::to_string(i) + "]", "[x_m, y_m]");
       comm_points.push_back({xy[0], xy[1]});
     }
   }
-  return AprioriMap(std::move(occupancy), std::move(mobility), std::move(victims), std::move(comm_points), absolute);
+  return AprioriMap(std::move(occupancy), std::move(mobility), std::move(victims),
+                    std::move(comm_points), absolute);
 }
 
-AprioriMap::AprioriMap(OccupancyGrid occupancy, GridLayer<Mobility> mobility, GridLayer<VictimDifficulty> victims,
-                       std::vector<CommPoint> comm_points, std::filesystem::path source)
+AprioriMap::AprioriMap(OccupancyGrid occupancy, GridLayer<Mobility> mobility,
+                       GridLayer<VictimDifficulty> victims, std::vector<CommPoint> comm_points,
+                       std::filesystem::path source)
     : occupancy_(std::move(occupancy)),
       mobility_(std::move(mobility)),
       victims_(std::move(victims)),
@@ -130,7 +149,8 @@ AprioriMap::AprioriMap(OccupancyGrid occupancy, GridLayer<Mobility> mobility, Gr
   if (g.width < 0 || g.height < 0 || !(g.resolution_m > 0.0)) {
     throw LogicError("AprioriMap: the occupancy grid has an invalid geometry");
   }
-  if (occupancy_.data.size() != cells) throw LogicError("AprioriMap: occupancy data size != width * height");
+  if (occupancy_.data.size() != cells)
+    throw LogicError("AprioriMap: occupancy data size != width * height");
   if (!(mobility_.geometry == g) || mobility_.data.size() != cells) {
     throw LogicError("AprioriMap: the mobility layer's geometry differs from the occupancy grid's");
   }

@@ -1,6 +1,5 @@
-#include <ctxsar/world/grid.hpp>
-
 #include <cmath>
+#include <ctxsar/world/grid.hpp>
 
 namespace ctxsar::world {
 

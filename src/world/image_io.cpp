@@ -1,12 +1,11 @@
 #include "image_io.hpp"
 
-#include <ctxsar/core/error.hpp>
-
 #include <stb/stb_image.h>
 
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <ctxsar/core/error.hpp>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -27,23 +26,26 @@ std::vector<std::uint8_t> readAll(const std::filesystem::path& file) {
   if (ec) fail(file, "cannot read the image file size: " + ec.message());
   // A map image of kMaxImageCells RGBA pixels, with generous headroom for headers.
   if (size > static_cast<std::uintmax_t>(kMaxImageCells) * 4 + (1u << 20)) {
-    fail(file, "image file is " + std::to_string(size) + " bytes; larger than any accepted map image");
+    fail(file,
+         "image file is " + std::to_string(size) + " bytes; larger than any accepted map image");
   }
   std::ifstream in(file, std::ios::binary);
   if (!in) fail(file, "cannot open the image file for reading");
   std::vector<std::uint8_t> bytes(size);
-  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
+  if (size > 0 &&
+      !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
     fail(file, "cannot read the image file");
   }
   return bytes;
 }
 
 void checkSize(const std::filesystem::path& file, long long w, long long h) {
-  if (w <= 0 || h <= 0) fail(file, "image has no pixels (" + std::to_string(w) + " x " + std::to_string(h) + ")");
+  if (w <= 0 || h <= 0)
+    fail(file, "image has no pixels (" + std::to_string(w) + " x " + std::to_string(h) + ")");
   if (w > kMaxImageSide || h > kMaxImageSide || w * h > kMaxImageCells) {
-    fail(file, "image is " + std::to_string(w) + " x " + std::to_string(h) + " pixels; the limit is " +
-                   std::to_string(kMaxImageSide) + " pixels a side and " + std::to_string(kMaxImageCells) +
-                   " pixels in all");
+    fail(file, "image is " + std::to_string(w) + " x " + std::to_string(h) +
+                   " pixels; the limit is " + std::to_string(kMaxImageSide) +
+                   " pixels a side and " + std::to_string(kMaxImageCells) + " pixels in all");
   }
 }
 
@@ -68,11 +70,13 @@ PnmHeader parsePnmHeader(const std::filesystem::path& file, const std::vector<st
       }
       break;
     }
-    if (i >= b.size() || !std::isdigit(b[i])) fail(file, std::string("PNM header: expected the ") + what);
+    if (i >= b.size() || !std::isdigit(b[i]))
+      fail(file, std::string("PNM header: expected the ") + what);
     long long v = 0;
     while (i < b.size() && std::isdigit(b[i])) {
       v = v * 10 + (b[i] - '0');
-      if (v > 1'000'000'000) fail(file, std::string("PNM header: the ") + what + " is absurdly large");
+      if (v > 1'000'000'000)
+        fail(file, std::string("PNM header: the ") + what + " is absurdly large");
       ++i;
     }
     return v;
@@ -80,7 +84,8 @@ PnmHeader parsePnmHeader(const std::filesystem::path& file, const std::vector<st
   h.width = next_number("width");
   h.height = next_number("height");
   h.maxval = next_number("maximum gray value");
-  if (i >= b.size() || !std::isspace(b[i])) fail(file, "PNM header: expected one whitespace byte before the pixels");
+  if (i >= b.size() || !std::isspace(b[i]))
+    fail(file, "PNM header: expected one whitespace byte before the pixels");
   h.data_offset = i + 1;
   if (h.maxval < 1 || h.maxval > 65535) {
     fail(file, "PNM maximum gray value is " + std::to_string(h.maxval) + "; expected 1..65535");
@@ -89,7 +94,8 @@ PnmHeader parsePnmHeader(const std::filesystem::path& file, const std::vector<st
 }
 
 std::uint32_t le32(const std::vector<std::uint8_t>& b, std::size_t at) {
-  return b[at] | (b[at + 1] << 8) | (b[at + 2] << 16) | (static_cast<std::uint32_t>(b[at + 3]) << 24);
+  return b[at] | (b[at + 1] << 8) | (b[at + 2] << 16) |
+         (static_cast<std::uint32_t>(b[at + 3]) << 24);
 }
 std::uint16_t le16(const std::vector<std::uint8_t>& b, std::size_t at) {
   return static_cast<std::uint16_t>(b[at] | (b[at + 1] << 8));
@@ -146,11 +152,12 @@ RawImage readImage(const std::filesystem::path& file) {
     const PnmHeader h = parsePnmHeader(file, bytes);
     checkSize(file, h.width, h.height);
     const long long need = h.width * h.height * h.channels * (h.maxval > 255 ? 2 : 1);
-    const long long have = static_cast<long long>(bytes.size() - std::min(bytes.size(), h.data_offset));
+    const long long have =
+        static_cast<long long>(bytes.size() - std::min(bytes.size(), h.data_offset));
     if (have < need) {
       fail(file, "truncated PNM: " + std::to_string(h.width) + " x " + std::to_string(h.height) +
-                     " pixels need " + std::to_string(need) + " bytes of pixel data, the file has " +
-                     std::to_string(have));
+                     " pixels need " + std::to_string(need) +
+                     " bytes of pixel data, the file has " + std::to_string(have));
     }
     pnm_maxval = h.maxval;
   } else if (bytes[0] == 'B' && bytes[1] == 'M') {
@@ -174,21 +181,26 @@ RawImage readImage(const std::filesystem::path& file) {
   int rw = 0, rh = 0, rc = 0;
   if (pnm_maxval > 255) {
     // 16-bit PNM: scale by its own maxval (stb_image would only drop the low byte).
-    std::unique_ptr<stbi_us, StbFree> data(stbi_load_16_from_memory(bytes.data(), length, &rw, &rh, &rc, 0));
+    std::unique_ptr<stbi_us, StbFree> data(
+        stbi_load_16_from_memory(bytes.data(), length, &rw, &rh, &rc, 0));
     if (!data || rw != w || rh != h || rc != channels) {
       const char* why = stbi_failure_reason();
-      fail(file, std::string("cannot decode the image") + (why ? std::string(": ") + why : std::string()));
+      fail(file, std::string("cannot decode the image") +
+                     (why ? std::string(": ") + why : std::string()));
     }
     for (std::size_t i = 0; i < count; ++i) {
       const double v = std::min<double>(data.get()[i], static_cast<double>(pnm_maxval));
-      img.pixels[i] = static_cast<std::uint8_t>(std::lround(v * 255.0 / static_cast<double>(pnm_maxval)));
+      img.pixels[i] =
+          static_cast<std::uint8_t>(std::lround(v * 255.0 / static_cast<double>(pnm_maxval)));
     }
     return img;
   }
-  std::unique_ptr<stbi_uc, StbFree> data(stbi_load_from_memory(bytes.data(), length, &rw, &rh, &rc, 0));
+  std::unique_ptr<stbi_uc, StbFree> data(
+      stbi_load_from_memory(bytes.data(), length, &rw, &rh, &rc, 0));
   if (!data || rw != w || rh != h || rc != channels) {
     const char* why = stbi_failure_reason();
-    fail(file, std::string("cannot decode the image") + (why ? std::string(": ") + why : std::string()));
+    fail(file,
+         std::string("cannot decode the image") + (why ? std::string(": ") + why : std::string()));
   }
   if (pnm_maxval == 255) {
     std::memcpy(img.pixels.data(), data.get(), count);
@@ -196,7 +208,8 @@ RawImage readImage(const std::filesystem::path& file) {
     // A PNM with maxval < 255 (e.g. 1 or 100): scale to 0..255 as netpbm readers do.
     for (std::size_t i = 0; i < count; ++i) {
       const double v = std::min<double>(data.get()[i], static_cast<double>(pnm_maxval));
-      img.pixels[i] = static_cast<std::uint8_t>(std::lround(v * 255.0 / static_cast<double>(pnm_maxval)));
+      img.pixels[i] =
+          static_cast<std::uint8_t>(std::lround(v * 255.0 / static_cast<double>(pnm_maxval)));
     }
   }
   return img;

@@ -1,19 +1,20 @@
-#include <ctxsar/world/nav2_map.hpp>
-
+#include <cmath>
 #include <ctxsar/core/error.hpp>
+#include <ctxsar/world/nav2_map.hpp>
 
 #include "image_io.hpp"
 #include "nav2_yaml.hpp"
-
-#include <cmath>
 
 namespace ctxsar::world {
 
 const char* toString(MapMode mode) {
   switch (mode) {
-    case MapMode::Trinary: return "trinary";
-    case MapMode::Scale: return "scale";
-    case MapMode::Raw: return "raw";
+    case MapMode::Trinary:
+      return "trinary";
+    case MapMode::Scale:
+      return "scale";
+    case MapMode::Raw:
+      return "raw";
   }
   return "trinary";
 }
@@ -33,7 +34,8 @@ Nav2MapMetadata readNav2Keys(const YamlDoc& doc, const YAML::Node& map) {
   const YAML::Node resolution = requireKey(doc, map, "resolution");
   meta.resolution_m = asFinite(doc, resolution, "'resolution' (metres per cell)");
   if (!(meta.resolution_m > 0.0)) {
-    doc.fail(resolution, "'resolution' must be a positive number of metres per cell, got " + resolution.Scalar());
+    doc.fail(resolution, "'resolution' must be a positive number of metres per cell, got " +
+                             resolution.Scalar());
   }
 
   const std::vector<double> origin =
@@ -55,14 +57,16 @@ Nav2MapMetadata readNav2Keys(const YamlDoc& doc, const YAML::Node& map) {
   auto threshold = [&](const char* key) {
     const YAML::Node node = requireKey(doc, map, key);
     const double v = asFinite(doc, node, std::string("'") + key + "'");
-    if (v < 0.0 || v > 1.0) doc.fail(node, std::string("'") + key + "' must be in [0, 1], got " + node.Scalar());
+    if (v < 0.0 || v > 1.0)
+      doc.fail(node, std::string("'") + key + "' must be in [0, 1], got " + node.Scalar());
     return v;
   };
   meta.occupied_thresh = threshold("occupied_thresh");
   meta.free_thresh = threshold("free_thresh");
   if (!(meta.free_thresh < meta.occupied_thresh)) {
     doc.fail(map["free_thresh"], "'free_thresh' (" + map["free_thresh"].Scalar() +
-                                     ") must be less than 'occupied_thresh' (" + map["occupied_thresh"].Scalar() + ")");
+                                     ") must be less than 'occupied_thresh' (" +
+                                     map["occupied_thresh"].Scalar() + ")");
   }
 
   const YAML::Node mode = map["mode"];
@@ -104,7 +108,8 @@ void requireImageFile(const Nav2MapMetadata& meta) {
 
 OccupancyGrid decodeNav2Map(const Nav2MapMetadata& meta) {
   if (!(meta.resolution_m > 0.0) || !std::isfinite(meta.resolution_m)) {
-    throw InputError(meta.yaml_file.string(), 0, "resolution must be a positive number of metres per cell");
+    throw InputError(meta.yaml_file.string(), 0,
+                     "resolution must be a positive number of metres per cell");
   }
   requireImageFile(meta);
   const detail::RawImage img = detail::readImage(meta.image);
@@ -153,8 +158,8 @@ OccupancyGrid decodeNav2Map(const Nav2MapMetadata& meta) {
           } else if (occ < meta.free_thresh) {
             cell = OccupancyGrid::kFree;
           } else {
-            cell = static_cast<std::int8_t>(
-                std::rint((occ - meta.free_thresh) / (meta.occupied_thresh - meta.free_thresh) * 100.0));
+            cell = static_cast<std::int8_t>(std::rint(
+                (occ - meta.free_thresh) / (meta.occupied_thresh - meta.free_thresh) * 100.0));
           }
           break;
         case MapMode::Raw:
@@ -172,18 +177,20 @@ OccupancyGrid loadNav2Map(const std::filesystem::path& yaml_file) {
   return decodeNav2Map(loadNav2MapMetadata(yaml_file));
 }
 
-GridLayer<std::uint8_t> loadGrayLayer(const std::filesystem::path& image_file, const GridGeometry& geometry) {
+GridLayer<std::uint8_t> loadGrayLayer(const std::filesystem::path& image_file,
+                                      const GridGeometry& geometry) {
   return loadGrayLayer(image_file, geometry, "the map");
 }
 
-GridLayer<std::uint8_t> loadGrayLayer(const std::filesystem::path& image_file, const GridGeometry& geometry,
-                                      const std::string& reference) {
+GridLayer<std::uint8_t> loadGrayLayer(const std::filesystem::path& image_file,
+                                      const GridGeometry& geometry, const std::string& reference) {
   const detail::RawImage img = detail::readImage(image_file);
   if (img.width != geometry.width || img.height != geometry.height) {
     throw InputError(image_file.string(), 0,
-                     "layer image is " + std::to_string(img.width) + " x " + std::to_string(img.height) +
-                         " pixels but " + reference + " is " + std::to_string(geometry.width) + " x " +
-                         std::to_string(geometry.height) + "; layers must have the same size");
+                     "layer image is " + std::to_string(img.width) + " x " +
+                         std::to_string(img.height) + " pixels but " + reference + " is " +
+                         std::to_string(geometry.width) + " x " + std::to_string(geometry.height) +
+                         "; layers must have the same size");
   }
   GridLayer<std::uint8_t> layer;
   layer.geometry = geometry;

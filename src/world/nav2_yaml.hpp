@@ -9,10 +9,6 @@
 
 namespace ctxsar::world::detail {
 
-/// The nav2 keys a map mapping may hold.
-inline constexpr const char* kNav2Keys[] = {"image", "resolution", "origin", "negate",
-                                             "occupied_thresh", "free_thresh", "mode"};
-
 /// Reads the nav2 keys from `map` (a mapping in doc), as nav2's loadMapYaml does: image,
 /// resolution, origin, negate, occupied_thresh and free_thresh are required, mode defaults to
 /// trinary. Other keys are ignored here (callers reject them where their format is strict).

@@ -27,20 +27,23 @@ YamlDoc loadYamlFile(const std::filesystem::path& file) {
   try {
     doc.root = YAML::Load(in);
   } catch (const YAML::Exception& e) {
-    throw InputError(file.string(), e.mark.is_null() ? 0 : e.mark.line + 1, "YAML syntax error: " + e.msg);
+    throw InputError(file.string(), e.mark.is_null() ? 0 : e.mark.line + 1,
+                     "YAML syntax error: " + e.msg);
   }
   return doc;
 }
 
 void requireMap(const YamlDoc& doc, const YAML::Node& node, const std::string& what) {
-  if (!node.IsDefined() || node.IsNull()) doc.fail(node, what + " is empty; expected a mapping of keys");
+  if (!node.IsDefined() || node.IsNull())
+    doc.fail(node, what + " is empty; expected a mapping of keys");
   if (!node.IsMap()) doc.fail(node, what + " must be a mapping of keys (key: value)");
 }
 
-void rejectUnknownKeys(const YamlDoc& doc, const YAML::Node& map, std::initializer_list<const char*> allowed,
-                       const std::string& what) {
+void rejectUnknownKeys(const YamlDoc& doc, const YAML::Node& map,
+                       std::initializer_list<const char*> allowed, const std::string& what) {
   for (const auto& kv : map) {
-    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<non-scalar key>");
+    const std::string key =
+        kv.first.IsScalar() ? kv.first.Scalar() : std::string("<non-scalar key>");
     bool ok = false;
     for (const char* a : allowed) ok = ok || key == a;
     if (ok) continue;
@@ -110,8 +113,9 @@ std::string asString(const YamlDoc& doc, const YAML::Node& node, const std::stri
 std::vector<double> asFiniteVector(const YamlDoc& doc, const YAML::Node& node, std::size_t n,
                                    const std::string& what, const std::string& shape) {
   if (!node.IsSequence() || node.size() != n) {
-    doc.fail(node, what + " must be " + shape + " (" + std::to_string(n) + " numbers), got " +
-                       (node.IsSequence() ? std::to_string(node.size()) + " elements" : describe(node)));
+    doc.fail(node,
+             what + " must be " + shape + " (" + std::to_string(n) + " numbers), got " +
+                 (node.IsSequence() ? std::to_string(node.size()) + " elements" : describe(node)));
   }
   std::vector<double> out;
   out.reserve(n);
@@ -121,10 +125,16 @@ std::vector<double> asFiniteVector(const YamlDoc& doc, const YAML::Node& node, s
   return out;
 }
 
+std::string formatNumber(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
 std::filesystem::path resolvePath(const YamlDoc& doc, const std::string& path) {
   std::filesystem::path p(path);
-  if (p.is_absolute()) return p;
-  return doc.file.parent_path() / p;
+  if (p.is_absolute()) return p.lexically_normal();
+  return (doc.file.parent_path() / p).lexically_normal();
 }
 
 }  // namespace ctxsar::world::detail

@@ -3,11 +3,10 @@
 /// Internal (not installed): reading YAML with errors that name file:line. Shared by the world
 /// layer and the simulator's world loader; keeps yaml-cpp out of every public header.
 
-#include <ctxsar/core/error.hpp>
-
 #include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <ctxsar/core/error.hpp>
 #include <filesystem>
 #include <initializer_list>
 #include <string>
@@ -33,8 +32,8 @@ YamlDoc loadYamlFile(const std::filesystem::path& file);
 /// `node` must be a mapping; `what` names it in the message ("the map file", "walls").
 void requireMap(const YamlDoc& doc, const YAML::Node& node, const std::string& what);
 /// Rejects every key of `map` not in `allowed`, naming the key, its line and the allowed keys.
-void rejectUnknownKeys(const YamlDoc& doc, const YAML::Node& map, std::initializer_list<const char*> allowed,
-                       const std::string& what);
+void rejectUnknownKeys(const YamlDoc& doc, const YAML::Node& map,
+                       std::initializer_list<const char*> allowed, const std::string& what);
 /// map[key], or throws "missing key 'key'" at the map's line.
 YAML::Node requireKey(const YamlDoc& doc, const YAML::Node& map, const char* key);
 
@@ -47,6 +46,9 @@ std::string asString(const YamlDoc& doc, const YAML::Node& node, const std::stri
 /// A sequence of exactly `n` finite numbers; `shape` names them for the message ("[x_m, y_m]").
 std::vector<double> asFiniteVector(const YamlDoc& doc, const YAML::Node& node, std::size_t n,
                                    const std::string& what, const std::string& shape);
+
+/// A number as a person would write it (19.75, 0.05, 1e+06), for messages.
+std::string formatNumber(double v);
 
 /// A path given in the YAML, resolved against the YAML file's folder when relative.
 std::filesystem::path resolvePath(const YamlDoc& doc, const std::string& path);

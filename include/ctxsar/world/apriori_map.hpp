@@ -5,7 +5,6 @@
 /// difficulty) and the communication points.
 
 #include <ctxsar/world/nav2_map.hpp>
-
 #include <filesystem>
 #include <string_view>
 #include <vector>
@@ -38,8 +37,9 @@ class AprioriMap {
 
   /// Builds a map from layers already in memory (tests, generators). Layers must share the
   /// occupancy grid's geometry; throws ctxsar::LogicError otherwise.
-  AprioriMap(OccupancyGrid occupancy, GridLayer<Mobility> mobility, GridLayer<VictimDifficulty> victims,
-             std::vector<CommPoint> comm_points, std::filesystem::path source = {});
+  AprioriMap(OccupancyGrid occupancy, GridLayer<Mobility> mobility,
+             GridLayer<VictimDifficulty> victims, std::vector<CommPoint> comm_points,
+             std::filesystem::path source = {});
 
   /// Level at a world point in metres; Unknown on unknown cells and off the map.
   Mobility mobilityAt(double x_m, double y_m) const;

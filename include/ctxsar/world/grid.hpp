@@ -21,9 +21,9 @@ struct Cell {
 /// lower-left corner of cell (0, 0), as in nav2's map YAML. yaw is kept but, as in nav2's
 /// map_server, not applied to lookups (every nav2 consumer assumes 0).
 struct GridGeometry {
-  int width = 0;                ///< cells along x
-  int height = 0;               ///< cells along y
-  double resolution_m = 0.05;   ///< metres per cell
+  int width = 0;               ///< cells along x
+  int height = 0;              ///< cells along y
+  double resolution_m = 0.05;  ///< metres per cell
   double origin_x_m = 0.0;
   double origin_y_m = 0.0;
   double origin_yaw_rad = 0.0;

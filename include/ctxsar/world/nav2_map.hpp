@@ -2,9 +2,8 @@
 /// @file
 /// nav2 map_server's map files, decoded exactly as nav2_map_server/src/map_io.cpp does.
 
-#include <ctxsar/world/grid.hpp>
-
 #include <cstdint>
+#include <ctxsar/world/grid.hpp>
 #include <filesystem>
 #include <string>
 
@@ -15,9 +14,9 @@ enum class MapMode { Trinary, Scale, Raw };
 /// The keys of a nav2 map YAML (image, resolution, origin, negate, occupied_thresh,
 /// free_thresh, mode), with the image path resolved against the YAML's folder.
 struct Nav2MapMetadata {
-  std::filesystem::path yaml_file;   ///< where the metadata was read from ("" if inline)
-  std::filesystem::path image;       ///< absolute or relative to the YAML's folder, resolved
-  int image_line = 0;                ///< 1-based line of the `image` key in yaml_file (0 unknown)
+  std::filesystem::path yaml_file;  ///< where the metadata was read from ("" if inline)
+  std::filesystem::path image;      ///< absolute or relative to the YAML's folder, resolved
+  int image_line = 0;               ///< 1-based line of the `image` key in yaml_file (0 unknown)
   double resolution_m = 0.0;
   double origin[3] = {0.0, 0.0, 0.0};
   bool negate = false;
@@ -50,13 +49,14 @@ OccupancyGrid loadNav2Map(const std::filesystem::path& yaml_file);
 
 /// An 8-bit gray image as stored (no thresholds), rows flipped like the occupancy grid; used
 /// for context and terrain layers. Colour images are averaged to gray. Throws InputError.
-GridLayer<std::uint8_t> loadGrayLayer(const std::filesystem::path& image_file, const GridGeometry& geometry);
+GridLayer<std::uint8_t> loadGrayLayer(const std::filesystem::path& image_file,
+                                      const GridGeometry& geometry);
 
 /// As above; `reference` names what the layer must match in the size-mismatch message (e.g.
 /// "the occupancy image 'occupancy.pgm'"). A layer whose size differs from geometry's throws an
 /// InputError naming the file and both sizes.
-GridLayer<std::uint8_t> loadGrayLayer(const std::filesystem::path& image_file, const GridGeometry& geometry,
-                                      const std::string& reference);
+GridLayer<std::uint8_t> loadGrayLayer(const std::filesystem::path& image_file,
+                                      const GridGeometry& geometry, const std::string& reference);
 
 /// The text nav2 uses for a mode: "trinary", "scale", "raw".
 const char* toString(MapMode mode);

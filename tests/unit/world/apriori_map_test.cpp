@@ -1,9 +1,7 @@
-#include <ctxsar/world/apriori_map.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <gtest/gtest.h>
 
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/world/apriori_map.hpp>
 #include <filesystem>
 #include <string>
 
@@ -62,7 +60,7 @@ TEST(AprioriMap, LoadsLayersWithRowsFlipped) {
   EXPECT_EQ(map.mobilityAt(2.25, -1.25), Mobility::Hard);
   EXPECT_EQ(map.mobilityAt(2.75, -1.25), Mobility::Unknown);
 
-  EXPECT_EQ(map.victimsAt(1.25, -1.75), VictimDifficulty::Easy);     // cell (0, 0): bottom image row
+  EXPECT_EQ(map.victimsAt(1.25, -1.75), VictimDifficulty::Easy);  // cell (0, 0): bottom image row
   EXPECT_EQ(map.victimsAt(2.75, -1.75), VictimDifficulty::Unknown);  // cell (3, 0)
   EXPECT_EQ(map.victimsAt(2.25, -1.25), VictimDifficulty::Medium);   // cell (2, 1)
   EXPECT_EQ(map.victimsAt(1.25, -0.75), VictimDifficulty::Hard);     // cell (0, 2): top image row
@@ -170,7 +168,8 @@ TEST(AprioriMapExample, ZonesAtTheirCentres) {
   const double xs[3] = {5.0, 15.0, 25.0};
   const Mobility mob[3] = {Mobility::Easy, Mobility::Medium, Mobility::Hard};
   const double ys[3] = {3.5, 10.5, 17.0};
-  const VictimDifficulty vic[3] = {VictimDifficulty::Easy, VictimDifficulty::Medium, VictimDifficulty::Hard};
+  const VictimDifficulty vic[3] = {VictimDifficulty::Easy, VictimDifficulty::Medium,
+                                   VictimDifficulty::Hard};
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       EXPECT_EQ(map.mobilityAt(xs[i], ys[j]), mob[i]) << xs[i] << "," << ys[j];

@@ -1,8 +1,7 @@
-#include <ctxsar/world/grid.hpp>
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ctxsar/world/grid.hpp>
 #include <limits>
 
 using ctxsar::world::Cell;

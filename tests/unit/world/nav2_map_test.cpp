@@ -1,10 +1,8 @@
-#include <ctxsar/world/nav2_map.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/world/nav2_map.hpp>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -47,17 +45,16 @@ bool contains(const std::string& haystack, const std::string& needle) {
 }
 
 // nav2_map_server/test/unit/test_map_io.cpp, row-major from the lower-left pixel.
-const std::vector<int> kTestMapCells = {
-    0,   0,   0,   0,   0,   0,   0,   0,   0,   0,    //
-    100, 100, 100, 100, 0,   0,   100, 100, 100, 0,    //
-    100, 100, 100, 100, 0,   0,   100, 100, 100, 0,    //
-    100, 0,   0,   0,   0,   0,   0,   0,   0,   0,    //
-    100, 0,   0,   0,   0,   0,   0,   0,   0,   0,    //
-    100, 0,   0,   0,   0,   0,   100, 100, 0,   0,    //
-    100, 0,   0,   0,   0,   0,   100, 100, 0,   0,    //
-    100, 0,   0,   0,   0,   0,   100, 100, 0,   0,    //
-    100, 0,   0,   0,   0,   0,   100, 100, 0,   0,    //
-    100, 0,   0,   0,   0,   0,   0,   0,   0,   0};
+const std::vector<int> kTestMapCells = {0,   0,   0,   0,   0, 0, 0,   0,   0,   0,  //
+                                        100, 100, 100, 100, 0, 0, 100, 100, 100, 0,  //
+                                        100, 100, 100, 100, 0, 0, 100, 100, 100, 0,  //
+                                        100, 0,   0,   0,   0, 0, 0,   0,   0,   0,  //
+                                        100, 0,   0,   0,   0, 0, 0,   0,   0,   0,  //
+                                        100, 0,   0,   0,   0, 0, 100, 100, 0,   0,  //
+                                        100, 0,   0,   0,   0, 0, 100, 100, 0,   0,  //
+                                        100, 0,   0,   0,   0, 0, 100, 100, 0,   0,  //
+                                        100, 0,   0,   0,   0, 0, 100, 100, 0,   0,  //
+                                        100, 0,   0,   0,   0, 0, 0,   0,   0,   0};
 
 }  // namespace
 
@@ -66,7 +63,7 @@ const std::vector<int> kTestMapCells = {
 TEST(Nav2MapConformance, TestMapPngGivesNav2sCells) {
   const fs::path yaml = kNav2 / "map_server_test" / "testmap.yaml";
   const auto meta = loadNav2MapMetadata(yaml);
-  EXPECT_EQ(meta.image, kNav2 / "map_server_test" / "testmap.png");
+  EXPECT_EQ(meta.image, (kNav2 / "map_server_test" / "testmap.png").lexically_normal());
   EXPECT_EQ(meta.mode, MapMode::Trinary);
   EXPECT_FALSE(meta.negate);
 
@@ -196,8 +193,8 @@ TEST(Nav2MapDecoding, GrayLayerKeepsTheStoredValues) {
 
 struct BadMap {
   const char* file;
-  int line;            // expected line, 0 = unknown
-  const char* needle;  // expected in the message
+  int line;                     // expected line, 0 = unknown
+  const char* needle;           // expected in the message
   bool error_in_image = false;  // InputError names the image rather than the YAML
 };
 
@@ -243,8 +240,8 @@ TEST(Nav2MapBadInput, ImageErrorsNameTheImage) {
 
 TEST(Nav2MapBadInput, GrayLayerOfAnotherSizeNamesBothSizes) {
   const OccupancyGrid g = loadNav2Map(kMaps / "tiny.yaml");
-  const InputError e =
-      inputError([&] { ctxsar::world::loadGrayLayer(kMaps / "small_layer.pgm", g.geometry, "the walls"); });
+  const InputError e = inputError(
+      [&] { ctxsar::world::loadGrayLayer(kMaps / "small_layer.pgm", g.geometry, "the walls"); });
   EXPECT_TRUE(contains(e.what(), "3 x 2")) << e.what();
   EXPECT_TRUE(contains(e.what(), "the walls is 4 x 3")) << e.what();
 }
