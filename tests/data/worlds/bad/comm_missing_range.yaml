@@ -1,0 +1,10 @@
+walls:
+  image: ../small/walls.pgm
+  resolution: 0.25
+  origin: [0.0, 0.0, 0.0]
+  negate: 0
+  occupied_thresh: 0.65
+  free_thresh: 0.196
+start: [2.0, 2.0, 0.0]
+comm_stations:
+  - {pos: [2.0, 2.0]}

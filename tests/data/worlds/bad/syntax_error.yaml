@@ -1,0 +1,8 @@
+walls:
+  image: ../small/walls.pgm
+  resolution: 0.25
+  origin: [0.0, 0.0, 0.0]
+  negate: 0
+  occupied_thresh: 0.65
+  free_thresh: 0.196
+start: [1.0, 1.0
