@@ -107,8 +107,10 @@ void registerStatsCommand(CLI::App& app, Runner& run) {
   auto args = std::make_shared<StatsArgs>();
   CLI::App* cmd = app.add_subcommand(
       "stats",
-      "Lilliefors, Grubbs and Welch on two samples (one number per line; blank lines and "
-      "'#' comments ignored), as Calisi et al. 2009 analysed explored areas");
+      "Lilliefors, Grubbs and Welch on two samples, as Calisi et al. 2009 (docs/statistics.md)");
+  cmd->footer(
+      "Each file holds one number per line; blank lines and lines starting with '#' are ignored.\n"
+      "Exit codes: 0 success, 2 bad input or usage (the message names file:line).");
   cmd->add_option("A", args->a, "first sample file (the paper: context-based)")->required();
   cmd->add_option("B", args->b, "second sample file (the paper: context-free)")->required();
   cmd->add_flag("--json", args->json, "print one JSON document instead of a table");
