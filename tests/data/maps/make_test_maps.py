@@ -120,3 +120,9 @@ write("apriori_gray50.yaml", nav2("tiny.pgm", extra="victims: gray50_victims.pgm
 write("apriori_unknown_key.yaml", nav2("tiny.pgm", extra="mobilty: tiny_mobility.pgm\n"))
 write("apriori_missing_layer.yaml", nav2("tiny.pgm", extra="mobility: no_such_layer.pgm\n"))
 write("apriori_bad_comm.yaml", nav2("tiny.pgm", extra="comm_points: [[1.0, 2.0], [3.0]]\n"))
+
+# Strict thresholds: with free_thresh 0 and occupied_thresh 1, white (occ exactly 0) is not free
+# and black (occ exactly 1) is not occupied: nav2 compares with < and >, never <= or >=.
+write("strict.pgm", pgm([[255, 0, 127]]))
+write("strict.yaml", "image: strict.pgm\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+      "occupied_thresh: 1.0\nfree_thresh: 0.0\n")

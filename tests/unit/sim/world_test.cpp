@@ -225,6 +225,22 @@ TEST(World, TerrainOfAnotherSizeNamesBothSizes) {
   EXPECT_TRUE(contains(e.what(), "'walls.pgm' is 160 x 80")) << e.what();
 }
 
+// Every shipped world loads, and the a priori map it names loads too.
+TEST(World, EveryShippedWorldLoads) {
+  for (const auto& entry : fs::directory_iterator(fs::path(CTXSAR_SOURCE_DIR) / "maps")) {
+    const fs::path yaml = entry.path() / "world.yaml";
+    if (!fs::exists(yaml)) continue;
+    SCOPED_TRACE(yaml.string());
+    try {
+      const World w = World::load(yaml);
+      EXPECT_TRUE(w.isFloorAt(w.start().x_m, w.start().y_m));
+      if (!w.aprioriPath().empty()) ctxsar::world::AprioriMap::load(w.aprioriPath());
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << e.what();
+    }
+  }
+}
+
 TEST(World, MissingFileIsAnInputError) {
   const InputError e = inputError([] { World::load(kWorlds / "no_such_world.yaml"); });
   EXPECT_TRUE(contains(e.what(), "does not exist")) << e.what();

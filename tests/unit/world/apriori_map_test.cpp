@@ -136,6 +136,22 @@ TEST(AprioriMap, ConstructorRejectsLayersOfAnotherGeometry) {
   EXPECT_NO_THROW(AprioriMap(map.occupancy(), map.mobility(), map.victims(), {}));
 }
 
+// Every shipped a priori map loads (Cartographer's configuration_files_test).
+TEST(AprioriMap, EveryShippedMapLoads) {
+  int loaded = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(CTXSAR_SOURCE_DIR) / "maps")) {
+    const fs::path yaml = entry.path() / "apriori.yaml";
+    if (!fs::exists(yaml)) continue;
+    SCOPED_TRACE(yaml.string());
+    EXPECT_NO_THROW({
+      const AprioriMap map = AprioriMap::load(yaml);
+      EXPECT_GT(map.geometry().width, 0);
+    });
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 1);  // at least maps/example
+}
+
 // ---- maps/example: the committed example other tests build on ----
 
 TEST(AprioriMapExample, GeometryAndCommPoints) {

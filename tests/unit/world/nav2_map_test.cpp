@@ -156,6 +156,11 @@ TEST(Nav2MapDecoding, RowsAreFlippedSoCellZeroIsTheLowerLeftPixel) {
   EXPECT_EQ(g.at({1, 0}), OccupancyGrid::kFree);
 }
 
+TEST(Nav2MapDecoding, ThresholdsAreStrict) {
+  // free_thresh 0, occupied_thresh 1: white (occ = 0) and black (occ = 1) are both unknown.
+  EXPECT_EQ(cells(loadNav2Map(kMaps / "strict.yaml")), (std::vector<int>{-1, -1, -1}));
+}
+
 TEST(Nav2MapDecoding, NegateSwapsBlackAndWhite) {
   // occ = shade: 0 -> free, 254 -> occupied, and 205 (shade 0.80) -> occupied too.
   EXPECT_EQ(cells(loadNav2Map(kMaps / "tiny_negate.yaml")),
