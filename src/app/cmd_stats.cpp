@@ -104,6 +104,13 @@ int runStats(const StatsArgs& args) {
 }  // namespace
 
 void registerStatsCommand(CLI::App& app, Runner& run) {
+  // CLI11 would wrap "-1" around to 2^64 - 1 for an unsigned option.
+  const CLI::Validator kNonNegative(
+      [](const std::string& s) {
+        return s.find('-') == std::string::npos ? std::string()
+                                                : "expected a non-negative integer, got " + s;
+      },
+      "NONNEGATIVE");
   auto args = std::make_shared<StatsArgs>();
   CLI::App* cmd = app.add_subcommand(
       "stats",
@@ -116,8 +123,10 @@ void registerStatsCommand(CLI::App& app, Runner& run) {
   cmd->add_flag("--json", args->json, "print one JSON document instead of a table");
   cmd->add_option("--lilliefors-samples", args->monte_carlo_samples,
                   "simulated normal samples behind the Monte Carlo Lilliefors p (0: none)")
+      ->check(kNonNegative)
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of the Lilliefors Monte Carlo generator")
+      ->check(kNonNegative)
       ->capture_default_str();
   cmd->callback([&run, args] { run = [args] { return runStats(*args); }; });
 }

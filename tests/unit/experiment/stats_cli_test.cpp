@@ -148,6 +148,24 @@ TEST(StatsCli, MissingArgumentIsExit2) {
   EXPECT_FALSE(r.err.empty());
 }
 
+TEST(StatsCli, NegativeSeedIsExit2) {
+  const Result r = ctxsar("stats " + data("paper_c_15min.txt") + " " + data("paper_nc_15min.txt") +
+                          " --seed -1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("non-negative"), std::string::npos) << r.err;
+}
+
+TEST(StatsCli, SeedAndSampleCountChangeOnlyTheMonteCarloP) {
+  const Result r = ctxsar("stats " + data("paper_c_15min.txt") + " " + data("paper_nc_15min.txt") +
+                          " --json --seed 7 --lilliefors-samples 5000");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["a"]["lilliefors"]["seed"], 7);
+  EXPECT_EQ(j["a"]["lilliefors"]["samples"], 5000);
+  EXPECT_NEAR(j["a"]["lilliefors_p"].get<double>(), 0.37, 0.03);
+  EXPECT_NEAR(j["a"]["grubbs"]["p"].get<double>(), 0.4192, 5e-5);
+}
+
 TEST(StatsCli, HelpIsExit0) {
   const Result r = ctxsar("stats --help");
   EXPECT_EQ(r.exit_code, 0);
