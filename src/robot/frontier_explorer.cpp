@@ -1,10 +1,8 @@
-#include <ctxsar/robot/frontier_explorer.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/frontier_explorer.hpp>
 #include <limits>
 #include <string>
 #include <tuple>
@@ -28,8 +26,8 @@ bool isFree(std::int8_t v) { return v >= 0 && v <= 50; }
 
 void require(bool ok, const char* field, double value, const char* expected) {
   if (!ok) {
-    throw LogicError("FrontierExplorerOptions." + std::string(field) + " = " + std::to_string(value) +
-                     ": expected " + expected);
+    throw LogicError("FrontierExplorerOptions." + std::string(field) + " = " +
+                     std::to_string(value) + ": expected " + expected);
   }
 }
 
@@ -39,18 +37,22 @@ double clamp01(double v) { return std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0
 
 FrontierTerms aprioriTerms(const world::AprioriMap& map) {
   FrontierTerms t;
-  t.mobility_cost = [&map](double x_m, double y_m) { return mobilityCostOf(map.mobilityAt(x_m, y_m)); };
-  t.victim_value = [&map](double x_m, double y_m) { return victimValueOf(map.victimsAt(x_m, y_m)); };
+  t.mobility_cost = [&map](double x_m, double y_m) {
+    return mobilityCostOf(map.mobilityAt(x_m, y_m));
+  };
+  t.victim_value = [&map](double x_m, double y_m) {
+    return victimValueOf(map.victimsAt(x_m, y_m));
+  };
   return t;
 }
 
 FrontierExplorer::FrontierExplorer(FrontierExplorerOptions options, FrontierTerms terms)
     : options_(options), terms_(std::move(terms)) {
   const auto& o = options_;
-  require(std::isfinite(o.min_frontier_length_m) && o.min_frontier_length_m >= 0.0, "min_frontier_length_m",
-          o.min_frontier_length_m, "a finite value >= 0");
-  require(std::isfinite(o.distance_normaliser_m) && o.distance_normaliser_m > 0.0, "distance_normaliser_m",
-          o.distance_normaliser_m, "a finite value > 0");
+  require(std::isfinite(o.min_frontier_length_m) && o.min_frontier_length_m >= 0.0,
+          "min_frontier_length_m", o.min_frontier_length_m, "a finite value >= 0");
+  require(std::isfinite(o.distance_normaliser_m) && o.distance_normaliser_m > 0.0,
+          "distance_normaliser_m", o.distance_normaliser_m, "a finite value > 0");
   require(std::isfinite(o.id_match_radius_m) && o.id_match_radius_m >= 0.0, "id_match_radius_m",
           o.id_match_radius_m, "a finite value >= 0");
   require(std::isfinite(o.default_blacklist_radius_m) && o.default_blacklist_radius_m > 0.0,
@@ -96,7 +98,8 @@ bool FrontierExplorer::blacklist(FrontierId id, double radius_m) {
 bool FrontierExplorer::isBlacklisted(const Frontier& f) const {
   for (const Disc& d : blacklist_) {
     const double r2 = d.radius_m * d.radius_m;
-    const double g2 = (f.goal_x_m - d.x_m) * (f.goal_x_m - d.x_m) + (f.goal_y_m - d.y_m) * (f.goal_y_m - d.y_m);
+    const double g2 =
+        (f.goal_x_m - d.x_m) * (f.goal_x_m - d.x_m) + (f.goal_y_m - d.y_m) * (f.goal_y_m - d.y_m);
     const double c2 = (f.centroid_x_m - d.x_m) * (f.centroid_x_m - d.x_m) +
                       (f.centroid_y_m - d.y_m) * (f.centroid_y_m - d.y_m);
     if (g2 <= r2 || c2 <= r2) return true;
@@ -112,21 +115,26 @@ void FrontierExplorer::assignIds(std::vector<Frontier>& fresh) {
   // 1. Shared cells: a frontier the robot has not looked at keeps most of its cells.
   std::vector<std::tuple<int, int, std::uint32_t>> cell_owner;  // (ix, iy, old index)
   for (std::size_t k = 0; k < old.size(); ++k)
-    for (const world::Cell& c : old[k].cells) cell_owner.emplace_back(c.ix, c.iy, static_cast<std::uint32_t>(k));
+    for (const world::Cell& c : old[k].cells)
+      cell_owner.emplace_back(c.ix, c.iy, static_cast<std::uint32_t>(k));
   std::sort(cell_owner.begin(), cell_owner.end());
-  std::vector<std::tuple<std::size_t, std::size_t, std::size_t>> votes;  // (-count via sort, fresh, old)
+  std::vector<std::tuple<std::size_t, std::size_t, std::size_t>>
+      votes;  // (-count via sort, fresh, old)
   for (std::size_t i = 0; i < fresh.size(); ++i) {
     std::vector<std::size_t> count(old.size(), 0);
     for (const world::Cell& c : fresh[i].cells) {
-      const auto it = std::lower_bound(cell_owner.begin(), cell_owner.end(), std::make_tuple(c.ix, c.iy, 0u));
-      if (it != cell_owner.end() && std::get<0>(*it) == c.ix && std::get<1>(*it) == c.iy) ++count[std::get<2>(*it)];
+      const auto it =
+          std::lower_bound(cell_owner.begin(), cell_owner.end(), std::make_tuple(c.ix, c.iy, 0u));
+      if (it != cell_owner.end() && std::get<0>(*it) == c.ix && std::get<1>(*it) == c.iy)
+        ++count[std::get<2>(*it)];
     }
     for (std::size_t k = 0; k < old.size(); ++k)
       if (count[k] > 0) votes.emplace_back(count[k], i, k);
   }
   std::sort(votes.begin(), votes.end(), [](const auto& a, const auto& b) {
     if (std::get<0>(a) != std::get<0>(b)) return std::get<0>(a) > std::get<0>(b);
-    return std::make_pair(std::get<1>(a), std::get<2>(a)) < std::make_pair(std::get<1>(b), std::get<2>(b));
+    return std::make_pair(std::get<1>(a), std::get<2>(a)) <
+           std::make_pair(std::get<1>(b), std::get<2>(b));
   });
   for (const auto& [n, i, k] : votes) {
     if (assigned[i] != 0 || old_taken[k]) continue;
@@ -141,7 +149,8 @@ void FrontierExplorer::assignIds(std::vector<Frontier>& fresh) {
     if (assigned[i] != 0) continue;
     for (std::size_t k = 0; k < old.size(); ++k) {
       if (old_taken[k]) continue;
-      const double dx = fresh[i].centroid_x_m - old[k].centroid_x_m, dy = fresh[i].centroid_y_m - old[k].centroid_y_m;
+      const double dx = fresh[i].centroid_x_m - old[k].centroid_x_m,
+                   dy = fresh[i].centroid_y_m - old[k].centroid_y_m;
       const double d2 = dx * dx + dy * dy;
       if (d2 <= r2) near.emplace_back(d2, i, k);
     }
@@ -153,17 +162,20 @@ void FrontierExplorer::assignIds(std::vector<Frontier>& fresh) {
     old_taken[k] = true;
   }
 
-  for (std::size_t i = 0; i < fresh.size(); ++i) fresh[i].id = assigned[i] != 0 ? assigned[i] : next_id_++;
+  for (std::size_t i = 0; i < fresh.size(); ++i)
+    fresh[i].id = assigned[i] != 0 ? assigned[i] : next_id_++;
 }
 
 const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& map, double robot_x_m,
                                                   double robot_y_m) {
   const world::GridGeometry& g = map.geometry;
-  const std::size_t n = static_cast<std::size_t>(std::max(0, g.width)) * static_cast<std::size_t>(std::max(0, g.height));
+  const std::size_t n = static_cast<std::size_t>(std::max(0, g.width)) *
+                        static_cast<std::size_t>(std::max(0, g.height));
   if (map.data.size() != n || !(g.resolution_m > 0.0)) {
-    throw LogicError("FrontierExplorer::update: map has " + std::to_string(map.data.size()) + " cells, geometry " +
-                     std::to_string(g.width) + " x " + std::to_string(g.height) + " at resolution " +
-                     std::to_string(g.resolution_m) + " m");
+    throw LogicError("FrontierExplorer::update: map has " + std::to_string(map.data.size()) +
+                     " cells, geometry " + std::to_string(g.width) + " x " +
+                     std::to_string(g.height) + " at resolution " + std::to_string(g.resolution_m) +
+                     " m");
   }
   ExplorationResult out;
 
@@ -182,12 +194,14 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
 
   const double fx = std::floor((robot_x_m - g.origin_x_m) / g.resolution_m);
   const double fy = std::floor((robot_y_m - g.origin_y_m) / g.resolution_m);
-  const bool on_grid = std::isfinite(fx) && std::isfinite(fy) && fx >= 0 && fy >= 0 && fx < g.width && fy < g.height;
+  const bool on_grid =
+      std::isfinite(fx) && std::isfinite(fy) && fx >= 0 && fy >= 0 && fx < g.width && fy < g.height;
 
   std::vector<std::uint32_t> frontier_cells;  // in wavefront order: deterministic
   if (on_grid) {
     const int w = g.width, h = g.height;
-    const auto start = static_cast<std::uint32_t>(static_cast<std::size_t>(fy) * w + static_cast<std::size_t>(fx));
+    const auto start =
+        static_cast<std::uint32_t>(static_cast<std::size_t>(fy) * w + static_cast<std::size_t>(fx));
     std::array<std::vector<std::uint32_t>, kBuckets> buckets;
     dist_[start] = 0;
     touched_.push_back(start);
@@ -205,8 +219,8 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
         const int ux = static_cast<int>(u % w), uy = static_cast<int>(u / w);
         const bool left = ux > 0, right = ux + 1 < w, down = uy > 0, up = uy + 1 < h;
         if (u != start || isFree(v[u])) {
-          if ((left && isUnknown(v[u - 1])) || (right && isUnknown(v[u + 1])) || (down && isUnknown(v[u - w])) ||
-              (up && isUnknown(v[u + w]))) {
+          if ((left && isUnknown(v[u - 1])) || (right && isUnknown(v[u + 1])) ||
+              (down && isUnknown(v[u - w])) || (up && isUnknown(v[u + w]))) {
             mark_[u] |= kFrontierBit;
             frontier_cells.push_back(u);
           }
@@ -239,8 +253,8 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
   out.frontier_cells = frontier_cells.size();
 
   // Clustering: 8-connected components of frontier cells, seeded in wavefront order.
-  const std::size_t min_cells =
-      static_cast<std::size_t>(std::max(1.0, std::ceil(options_.min_frontier_length_m / g.resolution_m - 1e-9)));
+  const std::size_t min_cells = static_cast<std::size_t>(
+      std::max(1.0, std::ceil(options_.min_frontier_length_m / g.resolution_m - 1e-9)));
   std::vector<Frontier> fresh;
   std::vector<std::uint32_t> stack, members;
   const int w = g.width, h = g.height;
@@ -258,7 +272,8 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
         for (int dx = -1; dx <= 1; ++dx) {
           const int nx = ux + dx, ny = uy + dy;
           if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-          const std::uint32_t nb = static_cast<std::uint32_t>(ny) * w + static_cast<std::uint32_t>(nx);
+          const std::uint32_t nb =
+              static_cast<std::uint32_t>(ny) * w + static_cast<std::uint32_t>(nx);
           if ((mark_[nb] & kFrontierBit) && !(mark_[nb] & kClusteredBit)) {
             mark_[nb] |= kClusteredBit;
             stack.push_back(nb);
@@ -285,7 +300,8 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
     for (const std::uint32_t u : members) {
       const double cx = g.origin_x_m + (static_cast<int>(u % w) + 0.5) * g.resolution_m;
       const double cy = g.origin_y_m + (static_cast<int>(u / w) + 0.5) * g.resolution_m;
-      const double d2 = (cx - f.centroid_x_m) * (cx - f.centroid_x_m) + (cy - f.centroid_y_m) * (cy - f.centroid_y_m);
+      const double d2 = (cx - f.centroid_x_m) * (cx - f.centroid_x_m) +
+                        (cy - f.centroid_y_m) * (cy - f.centroid_y_m);
       if (d2 < best) {
         best = d2;
         goal_cell = u;
@@ -295,7 +311,8 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
     f.goal_y_m = g.origin_y_m + (static_cast<int>(goal_cell / w) + 0.5) * g.resolution_m;
     f.path_distance_m = dist_[goal_cell] / static_cast<double>(kStraight) * g.resolution_m;
     // A priori terms averaged over evenly spaced cells of the frontier.
-    const std::size_t stride = (members.size() + options_.max_samples_per_frontier - 1) / options_.max_samples_per_frontier;
+    const std::size_t stride = (members.size() + options_.max_samples_per_frontier - 1) /
+                               options_.max_samples_per_frontier;
     double mob = 0.0, vic = 0.0;
     std::size_t samples = 0;
     for (std::size_t k = 0; k < f.cells.size(); k += stride) {
@@ -311,7 +328,8 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
   }
 
   assignIds(fresh);
-  std::sort(fresh.begin(), fresh.end(), [](const Frontier& a, const Frontier& b) { return a.id < b.id; });
+  std::sort(fresh.begin(), fresh.end(),
+            [](const Frontier& a, const Frontier& b) { return a.id < b.id; });
 
   const FrontierExplorerParams& p = params_;
   std::optional<std::size_t> best;

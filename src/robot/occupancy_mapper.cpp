@@ -1,10 +1,8 @@
-#include <ctxsar/robot/occupancy_mapper.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/occupancy_mapper.hpp>
 #include <string>
 
 namespace ctxsar::robot {
@@ -15,12 +13,14 @@ namespace {
 // 12.5 MB instead of 25 MB).
 constexpr double kScale = 1000.0;
 
-std::int16_t toFixed(double log_odds) { return static_cast<std::int16_t>(std::lround(log_odds * kScale)); }
+std::int16_t toFixed(double log_odds) {
+  return static_cast<std::int16_t>(std::lround(log_odds * kScale));
+}
 
 void require(bool ok, const char* field, double value, const char* expected) {
   if (!ok) {
-    throw LogicError("OccupancyMapperOptions." + std::string(field) + " = " + std::to_string(value) +
-                     ": expected " + expected);
+    throw LogicError("OccupancyMapperOptions." + std::string(field) + " = " +
+                     std::to_string(value) + ": expected " + expected);
   }
 }
 
@@ -31,29 +31,30 @@ constexpr std::uint8_t kMarkHit = 2;
 
 OccupancyMapper::OccupancyMapper(OccupancyMapperOptions options) : options_(options) {
   const auto& o = options_;
-  require(std::isfinite(o.resolution_m) && o.resolution_m > 0.0, "resolution_m", o.resolution_m, "a finite value > 0");
-  require(std::isfinite(o.size_x_m) && o.size_x_m > 0.0 && o.size_x_m / o.resolution_m <= 100000.0, "size_x_m",
-          o.size_x_m, "> 0 and at most 100000 cells");
-  require(std::isfinite(o.size_y_m) && o.size_y_m > 0.0 && o.size_y_m / o.resolution_m <= 100000.0, "size_y_m",
-          o.size_y_m, "> 0 and at most 100000 cells");
+  require(std::isfinite(o.resolution_m) && o.resolution_m > 0.0, "resolution_m", o.resolution_m,
+          "a finite value > 0");
+  require(std::isfinite(o.size_x_m) && o.size_x_m > 0.0 && o.size_x_m / o.resolution_m <= 100000.0,
+          "size_x_m", o.size_x_m, "> 0 and at most 100000 cells");
+  require(std::isfinite(o.size_y_m) && o.size_y_m > 0.0 && o.size_y_m / o.resolution_m <= 100000.0,
+          "size_y_m", o.size_y_m, "> 0 and at most 100000 cells");
   require(std::isfinite(o.origin_x_m), "origin_x_m", o.origin_x_m, "a finite value");
   require(std::isfinite(o.origin_y_m), "origin_y_m", o.origin_y_m, "a finite value");
-  require(std::isfinite(o.log_odds_hit) && o.log_odds_hit > 0.0 && o.log_odds_hit < 10.0, "log_odds_hit",
-          o.log_odds_hit, "in (0, 10)");
-  require(std::isfinite(o.log_odds_miss) && o.log_odds_miss < 0.0 && o.log_odds_miss > -10.0, "log_odds_miss",
-          o.log_odds_miss, "in (-10, 0)");
-  require(std::isfinite(o.log_odds_min) && o.log_odds_min < 0.0 && o.log_odds_min >= -30.0, "log_odds_min",
-          o.log_odds_min, "in [-30, 0)");
-  require(std::isfinite(o.log_odds_max) && o.log_odds_max > 0.0 && o.log_odds_max <= 30.0, "log_odds_max",
-          o.log_odds_max, "in (0, 30]");
+  require(std::isfinite(o.log_odds_hit) && o.log_odds_hit > 0.0 && o.log_odds_hit < 10.0,
+          "log_odds_hit", o.log_odds_hit, "in (0, 10)");
+  require(std::isfinite(o.log_odds_miss) && o.log_odds_miss < 0.0 && o.log_odds_miss > -10.0,
+          "log_odds_miss", o.log_odds_miss, "in (-10, 0)");
+  require(std::isfinite(o.log_odds_min) && o.log_odds_min < 0.0 && o.log_odds_min >= -30.0,
+          "log_odds_min", o.log_odds_min, "in [-30, 0)");
+  require(std::isfinite(o.log_odds_max) && o.log_odds_max > 0.0 && o.log_odds_max <= 30.0,
+          "log_odds_max", o.log_odds_max, "in (0, 30]");
   require(std::isfinite(o.occupied_above_log_odds) && o.occupied_above_log_odds >= 0.0 &&
               o.occupied_above_log_odds < o.log_odds_max,
           "occupied_above_log_odds", o.occupied_above_log_odds, "in [0, log_odds_max)");
   require(std::isfinite(o.free_below_log_odds) && o.free_below_log_odds <= 0.0 &&
               o.free_below_log_odds > o.log_odds_min,
           "free_below_log_odds", o.free_below_log_odds, "in (log_odds_min, 0]");
-  require(std::isfinite(o.no_return_clear_range_m) && o.no_return_clear_range_m >= 0.0, "no_return_clear_range_m",
-          o.no_return_clear_range_m, "a finite value >= 0");
+  require(std::isfinite(o.no_return_clear_range_m) && o.no_return_clear_range_m >= 0.0,
+          "no_return_clear_range_m", o.no_return_clear_range_m, "a finite value >= 0");
 
   hit_ = toFixed(o.log_odds_hit);
   miss_ = toFixed(o.log_odds_miss);
@@ -76,7 +77,9 @@ OccupancyMapper::OccupancyMapper(OccupancyMapperOptions options) : options_(opti
   changed_flag_.assign(n, false);
 }
 
-double OccupancyMapper::logOdds(world::Cell c) const { return log_odds_[grid_.geometry.index(c)] / kScale; }
+double OccupancyMapper::logOdds(world::Cell c) const {
+  return log_odds_[grid_.geometry.index(c)] / kScale;
+}
 
 double OccupancyMapper::knownAreaM2() const {
   const double r = grid_.geometry.resolution_m;
@@ -115,11 +118,15 @@ bool OccupancyMapper::integrate(const LaserScan& scan, const Pose2D& robot_pose)
   if (!params_.map_enabled) return false;
   if (!scan.valid()) {
     throw InputError("", 0,
-                     "laser scan: expected finite angles and 0 <= range_min_m < range_max_m, got range_min_m = " +
-                         std::to_string(scan.range_min_m) + ", range_max_m = " + std::to_string(scan.range_max_m));
+                     "laser scan: expected finite angles and 0 <= range_min_m < range_max_m, got "
+                     "range_min_m = " +
+                         std::to_string(scan.range_min_m) +
+                         ", range_max_m = " + std::to_string(scan.range_max_m));
   }
-  if (!(std::abs(robot_pose.x_m) < 1e6) || !(std::abs(robot_pose.y_m) < 1e6) || !std::isfinite(robot_pose.yaw_rad)) {
-    throw InputError("", 0, "occupancy mapper: expected a finite robot pose within 1e6 m of the origin");
+  if (!(std::abs(robot_pose.x_m) < 1e6) || !(std::abs(robot_pose.y_m) < 1e6) ||
+      !std::isfinite(robot_pose.yaw_rad)) {
+    throw InputError("", 0,
+                     "occupancy mapper: expected a finite robot pose within 1e6 m of the origin");
   }
   const auto& g = grid_.geometry;
   const Pose2D sensor = compose(robot_pose, scan.sensor_in_robot);

@@ -1,12 +1,9 @@
-#include <ctxsar/robot/scan_matcher.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/scan_matcher.hpp>
 #include <deque>
 #include <string>
 #include <unordered_map>
@@ -22,18 +19,22 @@ struct RefPoint {
 
 void require(bool ok, const char* field, double value, const char* expected) {
   if (!ok) {
-    throw LogicError("ScanMatcherOptions." + std::string(field) + " = " + std::to_string(value) + ": expected " +
-                     expected);
+    throw LogicError("ScanMatcherOptions." + std::string(field) + " = " + std::to_string(value) +
+                     ": expected " + expected);
   }
 }
 
-bool finitePose(const Pose2D& p) { return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.yaw_rad); }
+bool finitePose(const Pose2D& p) {
+  return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.yaw_rad);
+}
 
 void validateInputs(const LaserScan& scan, const Pose2D& pose) {
   if (!scan.valid()) {
     throw InputError("", 0,
-                     "laser scan: expected finite angles and 0 <= range_min_m < range_max_m, got range_min_m = " +
-                         std::to_string(scan.range_min_m) + ", range_max_m = " + std::to_string(scan.range_max_m));
+                     "laser scan: expected finite angles and 0 <= range_min_m < range_max_m, got "
+                     "range_min_m = " +
+                         std::to_string(scan.range_min_m) +
+                         ", range_max_m = " + std::to_string(scan.range_max_m));
   }
   if (!finitePose(pose) || !finitePose(scan.sensor_in_robot)) {
     throw InputError("", 0, "scan matcher: expected a finite pose and sensor mounting");
@@ -73,7 +74,9 @@ struct ScanMatcher::LocalMap {
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells;
   double cell_m = 0.5;
 
-  static std::int64_t key(std::int64_t ix, std::int64_t iy) { return (ix << 32) ^ (iy & 0xffffffff); }
+  static std::int64_t key(std::int64_t ix, std::int64_t iy) {
+    return (ix << 32) ^ (iy & 0xffffffff);
+  }
 
   void rebuild() {
     points.clear();
@@ -109,35 +112,41 @@ struct ScanMatcher::LocalMap {
   }
 };
 
-ScanMatcher::ScanMatcher(ScanMatcherOptions options) : options_(options), map_(std::make_unique<LocalMap>()) {
+ScanMatcher::ScanMatcher(ScanMatcherOptions options)
+    : options_(options), map_(std::make_unique<LocalMap>()) {
   const auto& o = options_;
-  require(o.max_iterations >= 1 && o.max_iterations <= 1000, "max_iterations", o.max_iterations, "in [1, 1000]");
+  require(o.max_iterations >= 1 && o.max_iterations <= 1000, "max_iterations", o.max_iterations,
+          "in [1, 1000]");
   require(std::isfinite(o.convergence_translation_m) && o.convergence_translation_m > 0.0,
           "convergence_translation_m", o.convergence_translation_m, "a finite value > 0");
-  require(std::isfinite(o.convergence_rotation_rad) && o.convergence_rotation_rad > 0.0, "convergence_rotation_rad",
-          o.convergence_rotation_rad, "a finite value > 0");
+  require(std::isfinite(o.convergence_rotation_rad) && o.convergence_rotation_rad > 0.0,
+          "convergence_rotation_rad", o.convergence_rotation_rad, "a finite value > 0");
   require(std::isfinite(o.max_correspondence_distance_m) && o.max_correspondence_distance_m > 0.0,
           "max_correspondence_distance_m", o.max_correspondence_distance_m, "a finite value > 0");
-  require(std::isfinite(o.final_correspondence_distance_m) && o.final_correspondence_distance_m > 0.0 &&
+  require(std::isfinite(o.final_correspondence_distance_m) &&
+              o.final_correspondence_distance_m > 0.0 &&
               o.final_correspondence_distance_m <= o.max_correspondence_distance_m,
           "final_correspondence_distance_m", o.final_correspondence_distance_m,
           "in (0, max_correspondence_distance_m]");
   require(o.min_correspondences >= 3, "min_correspondences", o.min_correspondences, ">= 3");
-  require(std::isfinite(o.min_inlier_ratio) && o.min_inlier_ratio >= 0.0 && o.min_inlier_ratio <= 1.0,
-          "min_inlier_ratio", o.min_inlier_ratio, "in [0, 1]");
+  require(
+      std::isfinite(o.min_inlier_ratio) && o.min_inlier_ratio >= 0.0 && o.min_inlier_ratio <= 1.0,
+      "min_inlier_ratio", o.min_inlier_ratio, "in [0, 1]");
   require(std::isfinite(o.max_correction_translation_m) && o.max_correction_translation_m > 0.0,
           "max_correction_translation_m", o.max_correction_translation_m, "a finite value > 0");
   require(std::isfinite(o.max_correction_rotation_rad) && o.max_correction_rotation_rad > 0.0,
           "max_correction_rotation_rad", o.max_correction_rotation_rad, "a finite value > 0");
-  require(std::isfinite(o.degeneracy_eigenvalue) && o.degeneracy_eigenvalue >= 0.0 && o.degeneracy_eigenvalue < 1.0,
+  require(std::isfinite(o.degeneracy_eigenvalue) && o.degeneracy_eigenvalue >= 0.0 &&
+              o.degeneracy_eigenvalue < 1.0,
           "degeneracy_eigenvalue", o.degeneracy_eigenvalue, "in [0, 1)");
-  require(std::isfinite(o.keyframe_translation_m) && o.keyframe_translation_m >= 0.0, "keyframe_translation_m",
-          o.keyframe_translation_m, "a finite value >= 0");
-  require(std::isfinite(o.keyframe_rotation_rad) && o.keyframe_rotation_rad >= 0.0, "keyframe_rotation_rad",
-          o.keyframe_rotation_rad, "a finite value >= 0");
-  require(o.max_keyframes >= 1 && o.max_keyframes <= 1000, "max_keyframes", o.max_keyframes, "in [1, 1000]");
-  require(std::isfinite(o.normal_neighbour_max_m) && o.normal_neighbour_max_m > 0.0, "normal_neighbour_max_m",
-          o.normal_neighbour_max_m, "a finite value > 0");
+  require(std::isfinite(o.keyframe_translation_m) && o.keyframe_translation_m >= 0.0,
+          "keyframe_translation_m", o.keyframe_translation_m, "a finite value >= 0");
+  require(std::isfinite(o.keyframe_rotation_rad) && o.keyframe_rotation_rad >= 0.0,
+          "keyframe_rotation_rad", o.keyframe_rotation_rad, "a finite value >= 0");
+  require(o.max_keyframes >= 1 && o.max_keyframes <= 1000, "max_keyframes", o.max_keyframes,
+          "in [1, 1000]");
+  require(std::isfinite(o.normal_neighbour_max_m) && o.normal_neighbour_max_m > 0.0,
+          "normal_neighbour_max_m", o.normal_neighbour_max_m, "a finite value > 0");
   map_->cell_m = o.max_correspondence_distance_m;
 }
 
@@ -172,7 +181,8 @@ void ScanMatcher::addKeyframe(const LaserScan& scan, const Pose2D& pose) {
     std::vector<std::size_t> members{i};
     for (std::size_t j = (i >= 2 ? i - 2 : 0); j < std::min(world.size(), i + 3); ++j) {
       if (j == i) continue;
-      const double steps = std::abs(static_cast<double>(sp.beam[j]) - static_cast<double>(sp.beam[i]));
+      const double steps =
+          std::abs(static_cast<double>(sp.beam[j]) - static_cast<double>(sp.beam[i]));
       if (steps > 2.0 || (world[j] - world[i]).norm() > link * steps) continue;
       members.push_back(j);
       sum += world[j];
@@ -185,7 +195,8 @@ void ScanMatcher::addKeyframe(const LaserScan& scan, const Pose2D& pose) {
     kf.push_back({world[i], es.eigenvectors().col(0).normalized()});
   }
   map_->keyframes.push_back(std::move(kf));
-  while (map_->keyframes.size() > static_cast<std::size_t>(options_.max_keyframes)) map_->keyframes.pop_front();
+  while (map_->keyframes.size() > static_cast<std::size_t>(options_.max_keyframes))
+    map_->keyframes.pop_front();
   map_->rebuild();
   last_keyframe_pose_ = pose;
 }
@@ -283,7 +294,8 @@ ScanMatchResult ScanMatcher::align(const LaserScan& scan, const Pose2D& initial_
   const Pose2D found{x.x(), x.y(), x.z()};
   if (std::hypot(found.x_m - initial_guess.x_m, found.y_m - initial_guess.y_m) >
           options_.max_correction_translation_m ||
-      std::abs(angleDiff(found.yaw_rad, initial_guess.yaw_rad)) > options_.max_correction_rotation_rad) {
+      std::abs(angleDiff(found.yaw_rad, initial_guess.yaw_rad)) >
+          options_.max_correction_rotation_rad) {
     result.status = ScanMatchStatus::CorrectionTooLarge;
     return result;
   }
@@ -318,15 +330,17 @@ ScanMatchResult ScanMatcher::update(const LaserScan& scan, const Pose2D& odometr
     r.status = ScanMatchStatus::Disabled;
     return r;
   }
-  const bool moved = std::hypot(prediction.x_m - last_keyframe_pose_.x_m, prediction.y_m - last_keyframe_pose_.y_m) >
-                         options_.keyframe_translation_m ||
-                     std::abs(angleDiff(prediction.yaw_rad, last_keyframe_pose_.yaw_rad)) >
-                         options_.keyframe_rotation_rad;
+  const bool moved =
+      std::hypot(prediction.x_m - last_keyframe_pose_.x_m,
+                 prediction.y_m - last_keyframe_pose_.y_m) > options_.keyframe_translation_m ||
+      std::abs(angleDiff(prediction.yaw_rad, last_keyframe_pose_.yaw_rad)) >
+          options_.keyframe_rotation_rad;
   if (map_->keyframes.empty()) {
     ScanMatchResult r;
     r.pose = prediction;
     r.status = ScanMatchStatus::NoReference;
-    if (robotFramePoints(scan).points.size() >= static_cast<std::size_t>(options_.min_correspondences)) {
+    if (robotFramePoints(scan).points.size() >=
+        static_cast<std::size_t>(options_.min_correspondences)) {
       addKeyframe(scan, prediction);
     }
     return r;
@@ -337,10 +351,12 @@ ScanMatchResult ScanMatcher::update(const LaserScan& scan, const Pose2D& odometr
     const bool kf_moved =
         std::hypot(r.pose.x_m - last_keyframe_pose_.x_m, r.pose.y_m - last_keyframe_pose_.y_m) >
             options_.keyframe_translation_m ||
-        std::abs(angleDiff(r.pose.yaw_rad, last_keyframe_pose_.yaw_rad)) > options_.keyframe_rotation_rad;
+        std::abs(angleDiff(r.pose.yaw_rad, last_keyframe_pose_.yaw_rad)) >
+            options_.keyframe_rotation_rad;
     if (kf_moved) addKeyframe(scan, r.pose);
   } else if (r.status == ScanMatchStatus::NotEnoughPoints && moved &&
-             robotFramePoints(scan).points.size() >= static_cast<std::size_t>(options_.min_correspondences)) {
+             robotFramePoints(scan).points.size() >=
+                 static_cast<std::size_t>(options_.min_correspondences)) {
     // Plenty of returns but little overlap: the robot left the local map. Restart the local
     // map from the prediction rather than never matching again.
     addKeyframe(scan, prediction);

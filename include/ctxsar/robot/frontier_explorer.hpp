@@ -5,11 +5,10 @@
 /// frontier by a utility weighted by Table 2's mob_weight, vict_weight and dist_weight
 /// (docs/mapping.md §3 gives the formula).
 
-#include <ctxsar/world/apriori_map.hpp>
-#include <ctxsar/world/nav2_map.hpp>
-
 #include <cstddef>
 #include <cstdint>
+#include <ctxsar/world/apriori_map.hpp>
+#include <ctxsar/world/nav2_map.hpp>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -21,10 +20,10 @@ using FrontierId = std::uint32_t;
 /// One frontier: a connected set of known-free cells next to unknown space, reachable from
 /// the robot through known-free cells.
 struct Frontier {
-  FrontierId id = 0;            ///< stable across cycles while the frontier persists (never 0)
-  double centroid_x_m = 0.0;    ///< mean of the cells' centres, world frame
+  FrontierId id = 0;          ///< stable across cycles while the frontier persists (never 0)
+  double centroid_x_m = 0.0;  ///< mean of the cells' centres, world frame
   double centroid_y_m = 0.0;
-  double goal_x_m = 0.0;        ///< the frontier cell nearest the centroid: where to drive
+  double goal_x_m = 0.0;  ///< the frontier cell nearest the centroid: where to drive
   double goal_y_m = 0.0;
   std::size_t size_cells = 0;
   double path_distance_m = 0.0;  ///< wavefront (octile) path length from the robot to the goal
@@ -38,19 +37,21 @@ struct Frontier {
 
 /// Construction-time options; docs/mapping.md gives the rationale of every default.
 struct FrontierExplorerOptions {
-  double min_frontier_length_m = 0.6;   ///< clusters with fewer cells than this / resolution are dropped
+  double min_frontier_length_m =
+      0.6;  ///< clusters with fewer cells than this / resolution are dropped
   double distance_normaliser_m = 20.0;  ///< d in the utility is path_distance_m / this
   double id_match_radius_m = 2.0;       ///< a new cluster inherits the id of an old one this close
   double default_blacklist_radius_m = 1.0;
-  std::size_t max_samples_per_frontier = 64;  ///< a priori terms are averaged over at most this many cells
+  std::size_t max_samples_per_frontier =
+      64;  ///< a priori terms are averaged over at most this many cells
 };
 
 /// Table 2's exploration parameters as numbers (the context layer's Tc/d maps the atoms).
 struct FrontierExplorerParams {
-  bool expl_enabled = true;   ///< false: frontiers are still detected, but no goal is chosen
-  double mob_weight = 1.0;    ///< w_m >= 0
-  double vict_weight = 0.5;   ///< w_v >= 0
-  double dist_weight = 1.0;   ///< w_d >= 0
+  bool expl_enabled = true;  ///< false: frontiers are still detected, but no goal is chosen
+  double mob_weight = 1.0;   ///< w_m >= 0
+  double vict_weight = 0.5;  ///< w_v >= 0
+  double dist_weight = 1.0;  ///< w_d >= 0
 };
 
 /// Where the a priori knowledge comes from; either may be empty (the term is then 0).
@@ -68,19 +69,27 @@ using FrontierInvalidator = std::function<bool(const Frontier&)>;
 /// Hard 0, Unknown 0.5.
 inline double mobilityCostOf(world::Mobility m) {
   switch (m) {
-    case world::Mobility::Easy: return 0.0;
-    case world::Mobility::Medium: return 0.5;
-    case world::Mobility::Hard: return 1.0;
-    case world::Mobility::Unknown: break;
+    case world::Mobility::Easy:
+      return 0.0;
+    case world::Mobility::Medium:
+      return 0.5;
+    case world::Mobility::Hard:
+      return 1.0;
+    case world::Mobility::Unknown:
+      break;
   }
   return 0.5;
 }
 inline double victimValueOf(world::VictimDifficulty v) {
   switch (v) {
-    case world::VictimDifficulty::Easy: return 1.0;
-    case world::VictimDifficulty::Medium: return 0.5;
-    case world::VictimDifficulty::Hard: return 0.0;
-    case world::VictimDifficulty::Unknown: break;
+    case world::VictimDifficulty::Easy:
+      return 1.0;
+    case world::VictimDifficulty::Medium:
+      return 0.5;
+    case world::VictimDifficulty::Hard:
+      return 0.0;
+    case world::VictimDifficulty::Unknown:
+      break;
   }
   return 0.5;
 }
@@ -91,14 +100,15 @@ FrontierTerms aprioriTerms(const world::AprioriMap& map);
 
 /// What one cycle found.
 struct ExplorationResult {
-  std::vector<Frontier> frontiers;   ///< sorted by id
-  std::optional<std::size_t> goal;   ///< index into frontiers of the chosen one, if any
-  std::size_t cells_visited = 0;     ///< free cells the wavefront reached
-  std::size_t frontier_cells = 0;    ///< frontier cells before clustering and the size filter
+  std::vector<Frontier> frontiers;  ///< sorted by id
+  std::optional<std::size_t> goal;  ///< index into frontiers of the chosen one, if any
+  std::size_t cells_visited = 0;    ///< free cells the wavefront reached
+  std::size_t frontier_cells = 0;   ///< frontier cells before clustering and the size filter
 };
 
 /// Utility of frontier f (higher is better):
-///   U(f) = w_v · victim_value(f) − w_m · mobility_cost(f) − w_d · path_distance_m(f) / distance_normaliser_m
+///   U(f) = w_v · victim_value(f) − w_m · mobility_cost(f) − w_d · path_distance_m(f) /
+///   distance_normaliser_m
 /// The chosen frontier maximises U among those neither blacklisted nor invalidated; ties go to
 /// the lower id. Not thread-safe: owned and called by the S loop's thread (the invalidator is
 /// called on that thread, synchronously).
@@ -117,7 +127,8 @@ class FrontierExplorer {
   /// occupied, 1..50 as free) from the robot at (x, y), world frame. The wavefront starts at
   /// the robot's cell whatever its value. A robot off the grid finds no frontier. Throws
   /// ctxsar::LogicError when the map's data size disagrees with its geometry.
-  const ExplorationResult& update(const world::OccupancyGrid& map, double robot_x_m, double robot_y_m);
+  const ExplorationResult& update(const world::OccupancyGrid& map, double robot_x_m,
+                                  double robot_y_m);
 
   /// The last update()'s result.
   const ExplorationResult& result() const { return result_; }

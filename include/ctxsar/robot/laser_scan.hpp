@@ -48,7 +48,9 @@ struct LaserScan {
   Pose2D sensor_in_robot;
 
   /// Bearing of beam i in the sensor frame (radians).
-  double angleOf(std::size_t i) const { return angle_min_rad + static_cast<double>(i) * angle_increment_rad; }
+  double angleOf(std::size_t i) const {
+    return angle_min_rad + static_cast<double>(i) * angle_increment_rad;
+  }
   /// True when beam i has a usable return: finite, >= range_min_m and < range_max_m.
   bool isHit(std::size_t i) const {
     const float r = ranges_m[i];
@@ -56,8 +58,9 @@ struct LaserScan {
   }
   /// Finite, positive range_max_m, 0 <= range_min_m < range_max_m, finite angles.
   bool valid() const {
-    return std::isfinite(range_max_m) && range_max_m > 0.0 && std::isfinite(range_min_m) && range_min_m >= 0.0 &&
-           range_min_m < range_max_m && std::isfinite(angle_min_rad) && std::isfinite(angle_increment_rad);
+    return std::isfinite(range_max_m) && range_max_m > 0.0 && std::isfinite(range_min_m) &&
+           range_min_m >= 0.0 && range_min_m < range_max_m && std::isfinite(angle_min_rad) &&
+           std::isfinite(angle_increment_rad);
   }
 };
 

@@ -4,10 +4,9 @@
 /// log-odds grid updated by Bresenham ray casting, published as a nav2-style OccupancyGrid
 /// (100 occupied, 0 free, -1 unknown) for the planner and the frontier explorer.
 
+#include <cstdint>
 #include <ctxsar/robot/laser_scan.hpp>
 #include <ctxsar/world/nav2_map.hpp>
-
-#include <cstdint>
 #include <vector>
 
 namespace ctxsar::robot {
@@ -22,8 +21,10 @@ struct OccupancyMapperOptions {
   double origin_y_m = 0.0;      ///< world y of the lower-left corner of cell (0, 0)
   double log_odds_hit = 0.85;   ///< added to the cell a beam ends in (p_hit = 0.70)
   double log_odds_miss = -0.4;  ///< added to each cell a beam crosses (p_miss = 0.40)
-  double log_odds_min = -2.0;   ///< clamping floor (p = 0.12): a free cell turns occupied after 4 hits
-  double log_odds_max = 3.5;    ///< clamping ceiling (p = 0.97): an occupied cell stops being one after 8 misses
+  double log_odds_min =
+      -2.0;  ///< clamping floor (p = 0.12): a free cell turns occupied after 4 hits
+  double log_odds_max =
+      3.5;  ///< clamping ceiling (p = 0.97): an occupied cell stops being one after 8 misses
   double occupied_above_log_odds = 0.6;  ///< > this → 100 (p > 0.65, nav2's occupied_thresh)
   double free_below_log_odds = -0.2;     ///< < this → 0 (p < 0.45: one miss marks a cell free)
   /// A beam with no return clears cells up to min(range_max_m, this) (0 disables clearing).
@@ -83,8 +84,8 @@ class OccupancyMapper {
   world::OccupancyGrid grid_;
   std::vector<std::int16_t> log_odds_;  // fixed point, kScale units per log-odds unit
   std::int16_t hit_, miss_, min_, max_, occupied_above_, free_below_;
-  std::vector<std::uint8_t> scan_mark_;       // per-cell marks of the scan being integrated
-  std::vector<std::uint32_t> scan_touched_;   // cells marked in scan_mark_
+  std::vector<std::uint8_t> scan_mark_;      // per-cell marks of the scan being integrated
+  std::vector<std::uint32_t> scan_touched_;  // cells marked in scan_mark_
   std::vector<bool> changed_flag_;
   MapChanges changes_;
   std::size_t known_cells_ = 0;

@@ -3,10 +3,9 @@
 /// The mapper's scan matcher: corrects odometry drift by point-to-line ICP of the horizontal
 /// laser's scan against a local map made of the last keyframe scans (docs/mapping.md §2).
 
-#include <ctxsar/robot/laser_scan.hpp>
-
 #include <array>
 #include <cstddef>
+#include <ctxsar/robot/laser_scan.hpp>
 #include <memory>
 
 namespace ctxsar::robot {
@@ -19,16 +18,16 @@ struct ScanMatcherOptions {
   double max_correspondence_distance_m = 0.5;     ///< outlier rejection: farther pairs are dropped
   double final_correspondence_distance_m = 0.15;  ///< the gate shrinks to this once close
   int min_correspondences = 30;                   ///< fewer inliers → not converged
-  double min_inlier_ratio = 0.3;                  ///< inliers / usable beams below this → not converged
-  double max_correction_translation_m = 1.0;      ///< a larger jump from the prediction is rejected
-  double max_correction_rotation_rad = 0.35;      ///< (20°) likewise for heading
+  double min_inlier_ratio = 0.3;  ///< inliers / usable beams below this → not converged
+  double max_correction_translation_m = 1.0;  ///< a larger jump from the prediction is rejected
+  double max_correction_rotation_rad = 0.35;  ///< (20°) likewise for heading
   /// A direction of the normal matrix whose eigenvalue, per correspondence and with heading
   /// scaled by the mean range, is below this is degenerate (corridor): not corrected.
   double degeneracy_eigenvalue = 0.02;
-  double keyframe_translation_m = 0.5;            ///< a new keyframe after moving this far ...
-  double keyframe_rotation_rad = 0.26;            ///< ... or turning this much (15°)
-  int max_keyframes = 8;                          ///< the local map's size, oldest dropped first
-  double normal_neighbour_max_m = 0.3;            ///< beam neighbours farther apart give no line
+  double keyframe_translation_m = 0.5;  ///< a new keyframe after moving this far ...
+  double keyframe_rotation_rad = 0.26;  ///< ... or turning this much (15°)
+  int max_keyframes = 8;                ///< the local map's size, oldest dropped first
+  double normal_neighbour_max_m = 0.3;  ///< beam neighbours farther apart give no line
 };
 
 /// Table 2's `scan_match` switch, set by the context layer.
@@ -38,24 +37,24 @@ struct ScanMatcherParams {
 
 /// Why a match ended.
 enum class ScanMatchStatus {
-  Converged,            ///< the update fell under the convergence thresholds
-  MaxIterations,        ///< still moving after max_iterations (pose used, flagged)
-  Disabled,             ///< scan_match off: odometry passed through
-  NoReference,          ///< first scan: nothing to match against yet (becomes the reference)
-  NotEnoughPoints,      ///< too few returns or inliers (e.g. an all-NaN scan); pose unchanged
-  CorrectionTooLarge,   ///< the result jumped beyond max_correction_*; pose unchanged
+  Converged,           ///< the update fell under the convergence thresholds
+  MaxIterations,       ///< still moving after max_iterations (pose used, flagged)
+  Disabled,            ///< scan_match off: odometry passed through
+  NoReference,         ///< first scan: nothing to match against yet (becomes the reference)
+  NotEnoughPoints,     ///< too few returns or inliers (e.g. an all-NaN scan); pose unchanged
+  CorrectionTooLarge,  ///< the result jumped beyond max_correction_*; pose unchanged
 };
 
 /// The outcome of one match.
 struct ScanMatchResult {
-  Pose2D pose;                  ///< corrected robot pose, world frame (the prediction when not accepted)
+  Pose2D pose;  ///< corrected robot pose, world frame (the prediction when not accepted)
   ScanMatchStatus status = ScanMatchStatus::NotEnoughPoints;
-  bool accepted = false;        ///< pose comes from the match (Converged or MaxIterations)
-  bool degenerate = false;      ///< some direction was unobservable and kept from the prediction
+  bool accepted = false;    ///< pose comes from the match (Converged or MaxIterations)
+  bool degenerate = false;  ///< some direction was unobservable and kept from the prediction
   int iterations = 0;
   std::size_t correspondences = 0;  ///< inlier pairs at the last iteration
-  double inlier_ratio = 0.0;    ///< inliers / usable beams, the fitness score in [0, 1]
-  double rms_residual_m = 0.0;  ///< RMS point-to-line distance of the inliers
+  double inlier_ratio = 0.0;        ///< inliers / usable beams, the fitness score in [0, 1]
+  double rms_residual_m = 0.0;      ///< RMS point-to-line distance of the inliers
   /// Covariance of (x, y, yaw), row-major, m² / m·rad / rad²: σ² H⁻¹ with σ² the residual
   /// variance; degenerate directions get 1e6. All zero when not accepted.
   std::array<double, 9> covariance{};

@@ -1,16 +1,15 @@
 // Costs of the mapping S modules on an arena of the paper's scale (docs/mapping.md §4).
-//   BM_FrontierDetection_Full  one explorer cycle on a 250 m x 250 m grid at 0.2 m (and 0.1 m), 30% known
-//   BM_ScanMatch               point-to-line ICP of a 360-beam scan, offset (0.2 m, 0.1 m, 3°)
-//   BM_MapperIntegrate         one 360-beam, 20 m scan into a 250 m x 250 m grid at 0.1 m
+//   BM_FrontierDetection_Full  one explorer cycle on a 250 m x 250 m grid at 0.2 m (and 0.1 m), 30%
+//   known BM_ScanMatch               point-to-line ICP of a 360-beam scan, offset (0.2 m, 0.1 m,
+//   3°) BM_MapperIntegrate         one 360-beam, 20 m scan into a 250 m x 250 m grid at 0.1 m
 // Every world is generated from a fixed seed.
-
-#include <ctxsar/robot/frontier_explorer.hpp>
-#include <ctxsar/robot/occupancy_mapper.hpp>
-#include <ctxsar/robot/scan_matcher.hpp>
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <ctxsar/robot/frontier_explorer.hpp>
+#include <ctxsar/robot/occupancy_mapper.hpp>
+#include <ctxsar/robot/scan_matcher.hpp>
 #include <limits>
 #include <random>
 #include <vector>
@@ -40,10 +39,13 @@ Arena makeArena(double size_m, double resolution_m, double known_fraction, unsig
   std::vector<std::int8_t> truth(n, OccupancyGrid::kFree);
   std::uniform_real_distribution<double> pos(0.0, size_m), piece(0.4, 2.0), wall(3.0, 12.0);
   auto fill = [&](double x0, double y0, double x1, double y1) {
-    const int ix0 = std::max(0, static_cast<int>(x0 / resolution_m)), iy0 = std::max(0, static_cast<int>(y0 / resolution_m));
-    const int ix1 = std::min(w - 1, static_cast<int>(x1 / resolution_m)), iy1 = std::min(w - 1, static_cast<int>(y1 / resolution_m));
+    const int ix0 = std::max(0, static_cast<int>(x0 / resolution_m)),
+              iy0 = std::max(0, static_cast<int>(y0 / resolution_m));
+    const int ix1 = std::min(w - 1, static_cast<int>(x1 / resolution_m)),
+              iy1 = std::min(w - 1, static_cast<int>(y1 / resolution_m));
     for (int iy = iy0; iy <= iy1; ++iy)
-      for (int ix = ix0; ix <= ix1; ++ix) truth[static_cast<std::size_t>(iy) * w + ix] = OccupancyGrid::kOccupied;
+      for (int ix = ix0; ix <= ix1; ++ix)
+        truth[static_cast<std::size_t>(iy) * w + ix] = OccupancyGrid::kOccupied;
   };
   const int boxes = static_cast<int>(0.12 * size_m * size_m / 1.44);
   for (int k = 0; k < boxes; ++k) {
@@ -52,7 +54,10 @@ Arena makeArena(double size_m, double resolution_m, double known_fraction, unsig
   }
   for (int k = 0; k < static_cast<int>(size_m * size_m / 400.0); ++k) {
     const double x = pos(rng), y = pos(rng), l = wall(rng);
-    if (rng() % 2) fill(x, y, x + l, y + 0.2); else fill(x, y, x + 0.2, y + l);
+    if (rng() % 2)
+      fill(x, y, x + l, y + 0.2);
+    else
+      fill(x, y, x + 0.2, y + l);
   }
   a.grid.data.assign(n, OccupancyGrid::kUnknown);
   std::size_t known = 0;
@@ -60,8 +65,10 @@ Arena makeArena(double size_m, double resolution_m, double known_fraction, unsig
   std::uniform_real_distribution<double> radius(6.0, 14.0), turn(-M_PI, M_PI);
   while (static_cast<double>(known) < known_fraction * static_cast<double>(n)) {
     const double r = radius(rng);
-    const int ix0 = std::max(0, static_cast<int>((cx - r) / resolution_m)), ix1 = std::min(w - 1, static_cast<int>((cx + r) / resolution_m));
-    const int iy0 = std::max(0, static_cast<int>((cy - r) / resolution_m)), iy1 = std::min(w - 1, static_cast<int>((cy + r) / resolution_m));
+    const int ix0 = std::max(0, static_cast<int>((cx - r) / resolution_m)),
+              ix1 = std::min(w - 1, static_cast<int>((cx + r) / resolution_m));
+    const int iy0 = std::max(0, static_cast<int>((cy - r) / resolution_m)),
+              iy1 = std::min(w - 1, static_cast<int>((cy + r) / resolution_m));
     for (int iy = iy0; iy <= iy1; ++iy) {
       for (int ix = ix0; ix <= ix1; ++ix) {
         const double dx = (ix + 0.5) * resolution_m - cx, dy = (iy + 0.5) * resolution_m - cy;
@@ -105,7 +112,12 @@ void BM_FrontierDetection_Full(benchmark::State& state) {
   state.counters["frontiers"] = static_cast<double>(frontiers);
   state.counters["cells_visited"] = static_cast<double>(visited);
 }
-BENCHMARK(BM_FrontierDetection_Full)->Arg(20)->Arg(10)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_FrontierDetection_Full)
+    ->Arg(20)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 struct Segment {
   double x0, y0, x1, y1;
@@ -127,7 +139,8 @@ ctxsar::robot::LaserScan cast(const std::vector<Segment>& world, const Pose2D& p
       const double t = (wx * ey - wy * ex) / den, u = (wx * dy - wy * dx) / den;
       if (t > 0 && u >= 0 && u <= 1) best = std::min(best, t);
     }
-    scan.ranges_m.push_back(best < scan.range_max_m ? static_cast<float>(best) : std::numeric_limits<float>::quiet_NaN());
+    scan.ranges_m.push_back(best < scan.range_max_m ? static_cast<float>(best)
+                                                    : std::numeric_limits<float>::quiet_NaN());
   }
   return scan;
 }
@@ -173,6 +186,9 @@ void BM_MapperIntegrate(benchmark::State& state) {
   }
   state.counters["known_m2"] = mapper.knownAreaM2();
 }
-BENCHMARK(BM_MapperIntegrate)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_MapperIntegrate)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 }  // namespace

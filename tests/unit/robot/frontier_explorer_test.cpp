@@ -1,11 +1,9 @@
-#include <ctxsar/robot/frontier_explorer.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/frontier_explorer.hpp>
 #include <set>
 #include <string>
 #include <utility>
@@ -157,14 +155,17 @@ Art corridorArt() {
 const Frontier* nearestTo(const ExplorationResult& r, double x) {
   const Frontier* best = nullptr;
   for (const Frontier& f : r.frontiers)
-    if (best == nullptr || std::abs(f.centroid_x_m - x) < std::abs(best->centroid_x_m - x)) best = &f;
+    if (best == nullptr || std::abs(f.centroid_x_m - x) < std::abs(best->centroid_x_m - x))
+      best = &f;
   return best;
 }
 
 TEST(FrontierExplorer, AWeightChangeFlipsTheChoiceBetweenHardNearAndEasyFar) {
   const Art a = corridorArt();
   FrontierTerms terms;
-  terms.mobility_cost = [](double x, double) { return x < 15.0 ? 1.0 : 0.0; };  // hard left, easy right
+  terms.mobility_cost = [](double x, double) {
+    return x < 15.0 ? 1.0 : 0.0;
+  };  // hard left, easy right
   FrontierExplorer e(unitOptions(), terms);
   e.setParams({.expl_enabled = true, .mob_weight = 1.0, .vict_weight = 0.5, .dist_weight = 0.3});
   const ExplorationResult& r1 = e.update(a.grid, a.robot_x, a.robot_y);
@@ -185,7 +186,8 @@ TEST(FrontierExplorer, AWeightChangeFlipsTheChoiceBetweenHardNearAndEasyFar) {
   e.setParams({.expl_enabled = true, .mob_weight = 0.1, .vict_weight = 0.5, .dist_weight = 1.0});
   e.update(a.grid, a.robot_x, a.robot_y);
   ASSERT_NE(e.goal(), nullptr);
-  EXPECT_EQ(e.goal()->id, near_id) << "low mobility weight, high distance weight: the hard, near frontier";
+  EXPECT_EQ(e.goal()->id, near_id)
+      << "low mobility weight, high distance weight: the hard, near frontier";
 }
 
 TEST(FrontierExplorer, VictimWeightPullsTowardsEasyVictimZones) {

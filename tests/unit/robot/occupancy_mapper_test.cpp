@@ -1,11 +1,9 @@
-#include <ctxsar/robot/occupancy_mapper.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/occupancy_mapper.hpp>
 #include <limits>
 
 namespace ctxsar::robot {
@@ -85,7 +83,8 @@ TEST(OccupancyMapper, TheSensorMountingIsApplied) {
 
 TEST(OccupancyMapper, NoReturnClearsUpToTheClearRangeWithoutAHit) {
   OccupancyMapper m(smallMap());
-  ASSERT_TRUE(m.integrate(oneBeam(std::numeric_limits<float>::quiet_NaN()), Pose2D{1.05, 1.05, 0.0}));
+  ASSERT_TRUE(
+      m.integrate(oneBeam(std::numeric_limits<float>::quiet_NaN()), Pose2D{1.05, 1.05, 0.0}));
   for (int ix = 10; ix <= 20; ++ix) EXPECT_EQ(at(m, ix, 10), OccupancyGrid::kFree) << ix;
   EXPECT_EQ(at(m, 21, 10), OccupancyGrid::kUnknown);
   EXPECT_EQ(m.knownCellCount(), 11u);
@@ -122,7 +121,8 @@ TEST(OccupancyMapper, ChangesListEachChangedCellOnceWithTheirBox) {
   EXPECT_TRUE(m.takeChanges().empty()) << "values did not change";
   m.integrate(oneBeam(1.0f, M_PI / 2), Pose2D{1.05, 1.05, 0.0});
   c = m.takeChanges();
-  EXPECT_EQ(c.cells.size(), 10u);  // (10, 11..19) free, (10, 20) occupied; (10, 10) was free already
+  EXPECT_EQ(c.cells.size(),
+            10u);  // (10, 11..19) free, (10, 20) occupied; (10, 10) was free already
   EXPECT_EQ(c.min_iy, 11);
   EXPECT_EQ(c.max_iy, 20);
 }
@@ -202,7 +202,9 @@ TEST(OccupancyMapper, BadInputIsAnInputError) {
   LaserScan s = oneBeam(1.0f);
   s.range_max_m = -1.0;
   EXPECT_THROW(m.integrate(s, Pose2D{}), InputError);
-  EXPECT_THROW(m.integrate(oneBeam(1.0f), Pose2D{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0}), InputError);
+  EXPECT_THROW(
+      m.integrate(oneBeam(1.0f), Pose2D{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0}),
+      InputError);
 }
 
 TEST(OccupancyMapper, ClearForgetsEverything) {

@@ -1,10 +1,8 @@
-#include <ctxsar/robot/scan_matcher.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/scan_matcher.hpp>
 #include <limits>
 #include <random>
 #include <vector>
