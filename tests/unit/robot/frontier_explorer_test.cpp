@@ -4,6 +4,8 @@
 #include <cmath>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/robot/frontier_explorer.hpp>
+#include <ctxsar/robot/occupancy_mapper.hpp>
+#include <limits>
 #include <set>
 #include <string>
 #include <utility>
@@ -327,6 +329,44 @@ TEST(FrontierExplorer, AprioriTermsReadTheMapsLayers) {
   EXPECT_DOUBLE_EQ(nearestTo(r, 34.5)->victim_value, 1.0);
   EXPECT_DOUBLE_EQ(mobilityCostOf(world::Mobility::Unknown), 0.5);
   EXPECT_DOUBLE_EQ(victimValueOf(world::VictimDifficulty::Medium), 0.5);
+}
+
+TEST(FrontierExplorer, OnAMappedRoomTheOnlyFrontiersAreBeyondItsDoor) {
+  // The mapper's grid (0.1 m) of a closed room [1.05, 4.05]² with a 1 m door in the east wall
+  // (y in [2.05, 3.05]), scanned once from the centre; the explorer must find frontiers only
+  // outside, through the door.
+  OccupancyMapperOptions mo;
+  mo.size_x_m = 10.0;
+  mo.size_y_m = 6.0;
+  OccupancyMapper mapper(mo);
+  const double cx = 2.55, cy = 2.55;
+  LaserScan scan;
+  scan.angle_min_rad = -M_PI;
+  scan.angle_increment_rad = 2 * M_PI / 720;
+  scan.range_max_m = 20.0;
+  for (int i = 0; i < 720; ++i) {
+    const double a = scan.angleOf(static_cast<std::size_t>(i)), c = std::cos(a), sn = std::sin(a);
+    double r = std::numeric_limits<double>::infinity();
+    if (c > 1e-9) {
+      const double t = (4.05 - cx) / c, y = cy + t * sn;
+      if (y < 2.05 || y > 3.05) r = std::min(r, t);  // the door
+    }
+    if (c < -1e-9) r = std::min(r, (1.05 - cx) / c);
+    if (sn > 1e-9) r = std::min(r, (4.05 - cy) / sn);
+    if (sn < -1e-9) r = std::min(r, (1.05 - cy) / sn);
+    scan.ranges_m.push_back(std::isfinite(r) ? static_cast<float>(r)
+                                             : std::numeric_limits<float>::quiet_NaN());
+  }
+  mapper.integrate(scan, Pose2D{cx, cy, 0.0});
+  FrontierExplorer e;
+  const ExplorationResult& r = e.update(mapper.grid(), cx, cy);
+  ASSERT_FALSE(r.frontiers.empty());
+  for (const Frontier& f : r.frontiers) {
+    for (const Cell& c : f.cells) EXPECT_GT(c.ix, 40) << "frontier cell inside the room";
+    EXPECT_GT(f.path_distance_m, 1.5);
+  }
+  ASSERT_NE(e.goal(), nullptr);
+  EXPECT_GT(e.goal()->goal_x_m, 4.05);
 }
 
 TEST(FrontierExplorer, RobotOffTheGridFindsNothing) {
