@@ -110,18 +110,6 @@ ClearanceField::ClearanceField(const world::OccupancyGrid& map, const ClearanceF
   }
 }
 
-long ClearanceField::indexAt(double x_m, double y_m) const {
-  const double fx = std::floor((x_m - geometry_.origin_x_m) / geometry_.resolution_m);
-  const double fy = std::floor((y_m - geometry_.origin_y_m) / geometry_.resolution_m);
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return -1;  // NaN too
-  return static_cast<long>(fy) * geometry_.width + static_cast<long>(fx);
-}
-
-double ClearanceField::clearanceAt(double x_m, double y_m) const {
-  const long i = indexAt(x_m, y_m);
-  return i < 0 ? 0.0 : static_cast<double>(clearance_m_[static_cast<std::size_t>(i)]);
-}
-
 bool ClearanceField::contains(double x_m, double y_m) const { return indexAt(x_m, y_m) >= 0; }
 
 bool ClearanceField::isObstacleAt(double x_m, double y_m) const {

@@ -53,6 +53,7 @@ namespace {
 /// error of both cells plus half a step). See docs/navigation.md, "Why paths never cross walls".
 constexpr double kCrossingBoundCells = 1.41421356237 - 0.5;
 constexpr double kClearanceFloorM = 0.01;  // avoids 1/0 in the clearance cost
+constexpr int kMaxCostSamples = 12;
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -148,7 +149,9 @@ class LengthClearanceObjective final : public ob::OptimizationObjective {
     const double* a = xy(s1);
     const double* b = xy(s2);
     const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
-    const int n = std::max(1, static_cast<int>(std::ceil(length / step_m_)));
+    // At most kMaxCostSamples per motion: RRT* prices every k-nearest candidate, often metres
+    // long, before checking it; clearance is 1-Lipschitz, so coarse sampling errs smoothly.
+    const int n = std::clamp(static_cast<int>(std::ceil(length / step_m_)), 1, kMaxCostSamples);
     double sum = 0.0;
     for (int i = 0; i < n; ++i) {
       const double t = (i + 0.5) / n;
@@ -200,7 +203,7 @@ OmplPlannerOptions OmplPlannerOptions::coarse() {
   o.setup = OmplSetup::Coarse;
   o.inflation_m = 0.30;
   o.check_step_cells = 1.0;
-  o.max_iterations = 20000;
+  o.max_iterations = 200000;
   o.range_m = 4.0;
   o.goal_bias = 0.0;
   o.waypoint_spacing_m = 1.0;

@@ -7,6 +7,7 @@
 #include <ctxsar/robot/path_planner.hpp>
 #include <ctxsar/world/nav2_map.hpp>
 
+#include <cmath>
 #include <vector>
 
 namespace ctxsar::robot {
@@ -38,7 +39,10 @@ class ClearanceField {
                  const CriticalQuery& is_critical = {});
 
   /// Clearance at world point (x, y), metres; see the class comment.
-  double clearanceAt(double x_m, double y_m) const;
+  double clearanceAt(double x_m, double y_m) const {
+    const long i = indexAt(x_m, y_m);
+    return i < 0 ? 0.0 : static_cast<double>(clearance_m_[static_cast<std::size_t>(i)]);
+  }
   /// True when (x, y) lies on the grid.
   bool contains(double x_m, double y_m) const;
   /// True when the cell holding (x, y) is an obstacle (false off the grid).
@@ -46,8 +50,13 @@ class ClearanceField {
   const world::GridGeometry& geometry() const { return geometry_; }
 
  private:
-  /// Row-major cell index, or -1 off the grid.
-  long indexAt(double x_m, double y_m) const;
+  /// Row-major cell index, or -1 off the grid (NaN included: every comparison with NaN fails).
+  long indexAt(double x_m, double y_m) const {
+    const double fx = std::floor((x_m - geometry_.origin_x_m) / geometry_.resolution_m);
+    const double fy = std::floor((y_m - geometry_.origin_y_m) / geometry_.resolution_m);
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return -1;
+    return static_cast<long>(fy) * geometry_.width + static_cast<long>(fx);
+  }
 
   world::GridGeometry geometry_;
   std::vector<float> clearance_m_;  ///< per cell; +inf when there is no obstacle at all

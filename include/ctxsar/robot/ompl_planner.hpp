@@ -36,7 +36,7 @@ struct OmplPlannerOptions {
   double check_step_cells = 1.0;
   /// Planner iterations (termination-condition evaluations) per attempt: the deterministic
   /// budget. Coarse stops earlier at its first solution; Fine always spends all of it.
-  std::uint64_t max_iterations = 20000;
+  std::uint64_t max_iterations = 200000;
   /// Longest motion added to a tree in one step (OMPL's "range").
   double range_m = 4.0;
   /// Fine only: probability of sampling the goal (done by ctxsar's own seeded sampler).
@@ -52,7 +52,7 @@ struct OmplPlannerOptions {
   /// Which cells are obstacles (unknown free by default: plans run into the unexplored).
   ClearanceFieldOptions cells;
 
-  /// RRTConnect, 0.30 m inflation, checks every cell, 20 000 iterations, 4 m range.
+  /// RRTConnect, 0.30 m inflation, checks every cell, 200 000 iterations, 4 m range.
   static OmplPlannerOptions coarse();
   /// RRT*, 0.05 m inflation, checks every quarter cell, 3 000 iterations, 1.5 m range,
   /// 0.5 m waypoints.
