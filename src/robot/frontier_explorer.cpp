@@ -20,6 +20,7 @@ constexpr std::uint32_t kInf = std::numeric_limits<std::uint32_t>::max();
 
 constexpr std::uint8_t kFrontierBit = 1;
 constexpr std::uint8_t kClusteredBit = 2;
+constexpr std::uint8_t kTightBit = 4;  // free but closer than min_clearance_m to an obstacle
 
 bool isUnknown(std::int8_t v) { return v < 0; }
 bool isFree(std::int8_t v) { return v >= 0 && v <= 50; }
@@ -57,6 +58,8 @@ FrontierExplorer::FrontierExplorer(FrontierExplorerOptions options, FrontierTerm
           o.id_match_radius_m, "a finite value >= 0");
   require(std::isfinite(o.default_blacklist_radius_m) && o.default_blacklist_radius_m > 0.0,
           "default_blacklist_radius_m", o.default_blacklist_radius_m, "a finite value > 0");
+  require(std::isfinite(o.min_clearance_m) && o.min_clearance_m >= 0.0 && o.min_clearance_m <= 10.0,
+          "min_clearance_m", o.min_clearance_m, "in [0, 10]");
   require(o.max_samples_per_frontier >= 1, "max_samples_per_frontier",
           static_cast<double>(o.max_samples_per_frontier), ">= 1");
 }
@@ -202,12 +205,39 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
     const int w = g.width, h = g.height;
     const auto start =
         static_cast<std::uint32_t>(static_cast<std::size_t>(fy) * w + static_cast<std::size_t>(fx));
+    const std::int8_t* v = map.data.data();
+    // Clearance: mark the free cells within reach of an occupied cell (centre to centre,
+    // min_clearance_m + half a cell, in cells) as tight, by stamping a disc around each
+    // occupied cell.
+    const double reach = (options_.min_clearance_m + 0.5 * g.resolution_m) / g.resolution_m;
+    std::vector<std::pair<int, int>> disc;
+    if (options_.min_clearance_m > 0.0) {
+      const int rc = static_cast<int>(std::ceil(reach));
+      for (int dy = -rc; dy <= rc; ++dy)
+        for (int dx = -rc; dx <= rc; ++dx)
+          if ((dx != 0 || dy != 0) && dx * dx + dy * dy < reach * reach) disc.emplace_back(dx, dy);
+    }
+    if (!disc.empty()) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (isFree(v[i]) || isUnknown(v[i])) continue;
+        const int ox = static_cast<int>(i % w), oy = static_cast<int>(i / w);
+        for (const auto& [dx, dy] : disc) {
+          const int x = ox + dx, y = oy + dy;
+          if (x < 0 || y < 0 || x >= w || y >= h) continue;
+          const std::size_t j = static_cast<std::size_t>(y) * w + x;
+          if ((mark_[j] & kTightBit) || !isFree(v[j])) continue;
+          mark_[j] |= kTightBit;
+          touched_.push_back(static_cast<std::uint32_t>(j));
+        }
+      }
+    }
+    // Tight cells stay passable while the wave is within this of the start (tenths of a cell).
+    const auto escape = static_cast<std::uint32_t>(std::ceil((reach + 1.0) * kStraight));
     std::array<std::vector<std::uint32_t>, kBuckets> buckets;
     dist_[start] = 0;
     touched_.push_back(start);
     buckets[0].push_back(start);
     std::size_t pending = 1;
-    const std::int8_t* v = map.data.data();
     for (std::uint32_t d = 0; pending > 0; ++d) {
       auto& bucket = buckets[d % kBuckets];
       // Relaxing from distance d only pushes to d + 10 or d + 14, never into this bucket.
@@ -225,8 +255,12 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
             frontier_cells.push_back(u);
           }
         }
+        const bool escaping = d < escape;
+        auto pass = [&](std::uint32_t c) {
+          return isFree(v[c]) && (escaping || !(mark_[c] & kTightBit));
+        };
         auto relax = [&](std::uint32_t nb, std::uint32_t cost) {
-          if (!isFree(v[nb])) return;
+          if (!pass(nb)) return;
           const std::uint32_t nd = d + cost;
           if (nd >= dist_[nb]) return;
           if (dist_[nb] == kInf) touched_.push_back(nb);
@@ -234,8 +268,8 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
           buckets[nd % kBuckets].push_back(nb);
           ++pending;
         };
-        const bool fl = left && isFree(v[u - 1]), fr = right && isFree(v[u + 1]);
-        const bool fd = down && isFree(v[u - w]), fu = up && isFree(v[u + w]);
+        const bool fl = left && pass(u - 1), fr = right && pass(u + 1);
+        const bool fd = down && pass(u - w), fu = up && pass(u + w);
         if (fl) relax(u - 1, kStraight);
         if (fr) relax(u + 1, kStraight);
         if (fd) relax(u - w, kStraight);

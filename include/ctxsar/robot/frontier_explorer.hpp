@@ -44,6 +44,10 @@ struct FrontierExplorerOptions {
   double default_blacklist_radius_m = 1.0;
   std::size_t max_samples_per_frontier =
       64;  ///< a priori terms are averaged over at most this many cells
+  /// The wavefront avoids free cells whose centre is closer than this to an occupied cell's
+  /// near face (gaps the robot cannot pass), except within min_clearance_m + one cell of the
+  /// robot's start, so a robot next to a wall can still leave it. 0 disables the check.
+  double min_clearance_m = 0.2;
 };
 
 /// Table 2's exploration parameters as numbers (the context layer's Tc/d maps the atoms).

@@ -369,6 +369,41 @@ TEST(FrontierExplorer, OnAMappedRoomTheOnlyFrontiersAreBeyondItsDoor) {
   EXPECT_GT(e.goal()->goal_x_m, 4.05);
 }
 
+/// The same ASCII art at 0.1 m cells.
+OccupancyGrid fine(const std::vector<std::string>& rows) {
+  OccupancyGrid g = art(rows).grid;
+  g.geometry.resolution_m = 0.1;
+  return g;
+}
+
+TEST(FrontierExplorer, TheWavefrontKeepsClearOfGapsNarrowerThanTheClearance) {
+  // A wall at x = 1 m with a 0.3 m (3-cell) gap; unknown beyond. The robot sits at (0.05, 0.45).
+  std::vector<std::string> rows(10, std::string(10, '.') + "#" + std::string(9, '.') + "?????");
+  rows[4].replace(10, 1, ".");
+  rows[5].replace(10, 1, ".");
+  rows[6].replace(10, 1, ".");
+  const OccupancyGrid g = fine(rows);
+  FrontierExplorerOptions o;
+  o.min_clearance_m = 0.2;
+  FrontierExplorer tight(o);
+  EXPECT_TRUE(tight.update(g, 0.05, 0.45).frontiers.empty()) << "0.3 m gap, 0.2 m clearance";
+  o.min_clearance_m = 0.1;
+  FrontierExplorer loose(o);
+  EXPECT_EQ(loose.update(g, 0.05, 0.45).frontiers.size(), 1u) << "0.3 m gap, 0.1 m clearance";
+  o.min_clearance_m = 0.0;
+  FrontierExplorer none(o);
+  EXPECT_EQ(none.update(g, 0.05, 0.45).frontiers.size(), 1u);
+}
+
+TEST(FrontierExplorer, ARobotHuggingAWallStillLeavesIt) {
+  std::vector<std::string> rows(10, "#" + std::string(19, '.') + "?????");
+  const OccupancyGrid g = fine(rows);
+  FrontierExplorer e;  // default clearance 0.2 m: the robot's own cell and its neighbours are tight
+  const ExplorationResult& r = e.update(g, 0.15, 0.45);
+  ASSERT_EQ(r.frontiers.size(), 1u);
+  EXPECT_NEAR(r.frontiers[0].goal_x_m, 1.95, 1e-9);
+}
+
 TEST(FrontierExplorer, RobotOffTheGridFindsNothing) {
   const Art a = corridorArt();
   FrontierExplorer e(unitOptions());
@@ -379,6 +414,9 @@ TEST(FrontierExplorer, RobotOffTheGridFindsNothing) {
 TEST(FrontierExplorer, MisuseThrows) {
   FrontierExplorerOptions o;
   o.distance_normaliser_m = 0.0;
+  EXPECT_THROW(FrontierExplorer{o}, LogicError);
+  o = {};
+  o.min_clearance_m = -0.1;
   EXPECT_THROW(FrontierExplorer{o}, LogicError);
   FrontierExplorer e;
   EXPECT_THROW(e.setParams({.expl_enabled = true, .mob_weight = -1.0}), LogicError);
