@@ -65,6 +65,11 @@ TEST(OmplPlanner, BothSetupsSolveAnSCorridorWithoutCrossingWalls) {
     expectSoundPath(g, r, q, options.robot_radius_m);
     // The corridor forces a detour: the path is much longer than the 6 m straight line.
     EXPECT_GT(r.length_m, 12.0);
+    // Coarse stops at its first solution; fine (anytime RRT*) spends its whole budget.
+    if (options.setup == OmplSetup::Coarse)
+      EXPECT_LT(r.iterations, options.max_iterations);
+    else
+      EXPECT_EQ(r.iterations, options.max_iterations);
     for (std::size_t i = 1; i < r.path.size(); ++i)
       EXPECT_LE(std::hypot(r.path[i].x_m - r.path[i - 1].x_m, r.path[i].y_m - r.path[i - 1].y_m),
                 options.waypoint_spacing_m + 1e-9);
