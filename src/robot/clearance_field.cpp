@@ -1,8 +1,6 @@
-#include <ctxsar/robot/clearance_field.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/clearance_field.hpp>
 #include <limits>
 #include <string>
 
@@ -19,7 +17,8 @@ void distanceTransform1d(const std::vector<double>& f, std::vector<double>& d, s
   constexpr double inf = std::numeric_limits<double>::infinity();
   const int n = static_cast<int>(f.size());
   auto intersection = [&](int q, int p) {
-    return ((f[q] + static_cast<double>(q) * q) - (f[p] + static_cast<double>(p) * p)) / (2.0 * (q - p));
+    return ((f[q] + static_cast<double>(q) * q) - (f[p] + static_cast<double>(p) * p)) /
+           (2.0 * (q - p));
   };
   int k = 0;
   v[0] = 0;
@@ -46,20 +45,21 @@ void distanceTransform1d(const std::vector<double>& f, std::vector<double>& d, s
 
 }  // namespace
 
-ClearanceField::ClearanceField(const world::OccupancyGrid& map, const ClearanceFieldOptions& options,
+ClearanceField::ClearanceField(const world::OccupancyGrid& map,
+                               const ClearanceFieldOptions& options,
                                const CriticalQuery& is_critical)
     : geometry_(map.geometry) {
   const auto& g = map.geometry;
   if (g.width <= 0 || g.height <= 0)
-    throw LogicError("ClearanceField: empty grid (" + std::to_string(g.width) + " x " + std::to_string(g.height) +
-                     " cells)");
+    throw LogicError("ClearanceField: empty grid (" + std::to_string(g.width) + " x " +
+                     std::to_string(g.height) + " cells)");
   if (!(g.resolution_m > 0.0) || !std::isfinite(g.resolution_m))
     throw LogicError("ClearanceField: grid resolution must be positive and finite, got " +
                      std::to_string(g.resolution_m));
   const std::size_t n = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
   if (map.data.size() != n)
-    throw LogicError("ClearanceField: grid holds " + std::to_string(map.data.size()) + " values, expected " +
-                     std::to_string(n) + " (width * height)");
+    throw LogicError("ClearanceField: grid holds " + std::to_string(map.data.size()) +
+                     " values, expected " + std::to_string(n) + " (width * height)");
   if (options.occupied_threshold < 1 || options.occupied_threshold > 100)
     throw LogicError("ClearanceFieldOptions.occupied_threshold must be in [1, 100], got " +
                      std::to_string(options.occupied_threshold));

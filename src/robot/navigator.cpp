@@ -1,9 +1,7 @@
-#include <ctxsar/robot/navigator.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/navigator.hpp>
 #include <string>
 
 namespace ctxsar::robot {
@@ -11,8 +9,8 @@ namespace {
 
 void requirePositive(double value, const char* field) {
   if (!std::isfinite(value) || value <= 0.0)
-    throw LogicError(std::string("NavigatorOptions.") + field + " must be positive and finite, got " +
-                     std::to_string(value));
+    throw LogicError(std::string("NavigatorOptions.") + field +
+                     " must be positive and finite, got " + std::to_string(value));
 }
 
 }  // namespace
@@ -23,30 +21,41 @@ std::string_view toString(MotionPlanner planner) {
 
 std::string_view toString(NavStatus status) {
   switch (status) {
-    case NavStatus::Idle: return "idle";
-    case NavStatus::Following: return "following";
-    case NavStatus::GoalReached: return "goal_reached";
-    case NavStatus::Stalled: return "stalled";
-    case NavStatus::PlanFailed: return "plan_failed";
+    case NavStatus::Idle:
+      return "idle";
+    case NavStatus::Following:
+      return "following";
+    case NavStatus::GoalReached:
+      return "goal_reached";
+    case NavStatus::Stalled:
+      return "stalled";
+    case NavStatus::PlanFailed:
+      return "plan_failed";
   }
   return "unknown";
 }
 
 std::string_view toString(Recovery recovery) {
   switch (recovery) {
-    case Recovery::None: return "none";
-    case Recovery::PushReplan: return "push_replan";
-    case Recovery::BackingUp: return "backing_up";
-    case Recovery::ShiftedReplan: return "shifted_replan";
+    case Recovery::None:
+      return "none";
+    case Recovery::PushReplan:
+      return "push_replan";
+    case Recovery::BackingUp:
+      return "backing_up";
+    case Recovery::ShiftedReplan:
+      return "shifted_replan";
   }
   return "unknown";
 }
 
 void NavigatorParams::validate() const {
   if (!std::isfinite(max_speed_mps) || max_speed_mps <= 0.0)
-    throw LogicError("NavigatorParams.max_speed_mps must be positive and finite, got " + std::to_string(max_speed_mps));
+    throw LogicError("NavigatorParams.max_speed_mps must be positive and finite, got " +
+                     std::to_string(max_speed_mps));
   if (!std::isfinite(max_jog_radps) || max_jog_radps <= 0.0)
-    throw LogicError("NavigatorParams.max_jog_radps must be positive and finite, got " + std::to_string(max_jog_radps));
+    throw LogicError("NavigatorParams.max_jog_radps must be positive and finite, got " +
+                     std::to_string(max_jog_radps));
 }
 
 void NavigatorOptions::validate() const {
@@ -64,16 +73,19 @@ void NavigatorOptions::validate() const {
 }
 
 Navigator::Navigator(NavigatorOptions options)
-    : Navigator(options, std::make_unique<OmplPlanner>(options.coarse), std::make_unique<OmplPlanner>(options.fine)) {}
+    : Navigator(options, std::make_unique<OmplPlanner>(options.coarse),
+                std::make_unique<OmplPlanner>(options.fine)) {}
 
-Navigator::Navigator(NavigatorOptions options, std::unique_ptr<PathPlanner> coarse, std::unique_ptr<PathPlanner> fine)
+Navigator::Navigator(NavigatorOptions options, std::unique_ptr<PathPlanner> coarse,
+                     std::unique_ptr<PathPlanner> fine)
     : options_((options.validate(), options)),
       coarse_(std::move(coarse)),
       fine_(std::move(fine)),
       follower_(options_.follower),
       stall_(options_.stall),
       rng_(options_.seed) {
-  if (!coarse_ || !fine_) throw LogicError("Navigator: the coarse and fine planners must not be null");
+  if (!coarse_ || !fine_)
+    throw LogicError("Navigator: the coarse and fine planners must not be null");
 }
 
 void Navigator::setParams(const NavigatorParams& params) {
@@ -91,7 +103,8 @@ void Navigator::setParams(const NavigatorParams& params) {
 }
 
 void Navigator::setGoal(const Waypoint& goal) {
-  if (!std::isfinite(goal.x_m) || !std::isfinite(goal.y_m)) throw LogicError("Navigator::setGoal: goal must be finite");
+  if (!std::isfinite(goal.x_m) || !std::isfinite(goal.y_m))
+    throw LogicError("Navigator::setGoal: goal must be finite");
   goal_ = goal;
   follower_.clear();
   path_planner_.reset();
@@ -163,7 +176,8 @@ bool Navigator::pathBlocked(const Pose2D& pose, const world::OccupancyGrid& map,
     for (int k = 1; k <= n; ++k) {
       const double t = static_cast<double>(k) / n;
       const double px = a.x_m + t * (b.x_m - a.x_m), py = a.y_m + t * (b.y_m - a.y_m);
-      if (std::hypot(px - pose.x_m, py - pose.y_m) < setup.robot_radius_m) continue;  // where it stands
+      if (std::hypot(px - pose.x_m, py - pose.y_m) < setup.robot_radius_m)
+        continue;  // where it stands
       if (footprint_hits(px, py)) return true;
     }
     a = b;
@@ -171,13 +185,16 @@ bool Navigator::pathBlocked(const Pose2D& pose, const world::OccupancyGrid& map,
   return false;
 }
 
-bool Navigator::tryPlan(const Pose2D& pose, const world::OccupancyGrid& map, const CriticalQuery& is_critical,
-                        bool shifted, bool same_seed, NavigatorOutput& out) {
+bool Navigator::tryPlan(const Pose2D& pose, const world::OccupancyGrid& map,
+                        const CriticalQuery& is_critical, bool shifted, bool same_seed,
+                        NavigatorOutput& out) {
   const bool fine = params_.motion_planner == MotionPlanner::Fine;
   const PathPlanner& planner = fine ? *fine_ : *coarse_;
   CriticalQuery query = is_critical;
   if (fine && !stall_obstacles_.empty())
-    query = [this, &is_critical](double x, double y) { return (is_critical && is_critical(x, y)) || nearStallObstacle(x, y); };
+    query = [this, &is_critical](double x, double y) {
+      return (is_critical && is_critical(x, y)) || nearStallObstacle(x, y);
+    };
 
   // Candidate starts: where the robot is, or (fine) sideways-shifted starts.
   const double s = options_.recovery_shift_m;
@@ -186,7 +203,8 @@ bool Navigator::tryPlan(const Pose2D& pose, const world::OccupancyGrid& map, con
   const Pose2D right{pose.x_m - s * lx, pose.y_m - s * ly, pose.yaw_rad};
   std::vector<Pose2D> starts;
   if (shifted) {
-    starts = shift_sign_ > 0 ? std::vector<Pose2D>{left, right, pose} : std::vector<Pose2D>{right, left, pose};
+    starts = shift_sign_ > 0 ? std::vector<Pose2D>{left, right, pose}
+                             : std::vector<Pose2D>{right, left, pose};
     shift_sign_ = -shift_sign_;
   } else {
     starts = {pose, left, right};
@@ -227,7 +245,8 @@ bool Navigator::tryPlan(const Pose2D& pose, const world::OccupancyGrid& map, con
 
 NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::OccupancyGrid& map,
                                   const CriticalQuery& is_critical) {
-  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || !std::isfinite(pose.yaw_rad) || !std::isfinite(t_s))
+  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || !std::isfinite(pose.yaw_rad) ||
+      !std::isfinite(t_s))
     throw LogicError("Navigator::update: pose and time must be finite");
   NavigatorOutput out;
   const bool stalled = stall_.update(pose, t_s, last_cmd_);  // the command in force until now
@@ -254,17 +273,19 @@ NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::O
         out.recovery = Recovery::PushReplan;
       }
     } else if (phase_ == Phase::Normal && !shifted_plan_pending_ &&
-               (fine_recoveries_in_stall_ == 0 || t_s - last_fine_recovery_s_ >= options_.recovery_period_s)) {
+               (fine_recoveries_in_stall_ == 0 ||
+                t_s - last_fine_recovery_s_ >= options_.recovery_period_s)) {
       ++fine_recoveries_in_stall_;
       last_fine_recovery_s_ = t_s;
       const double dir = last_cmd_.v_mps < 0.0 ? -1.0 : 1.0;
       const double d = options_.fine.robot_radius_m + options_.stall_obstacle_radius_m;
-      stall_obstacles_.push_back(
-          {pose.x_m + dir * d * std::cos(pose.yaw_rad), pose.y_m + dir * d * std::sin(pose.yaw_rad)});
+      stall_obstacles_.push_back({pose.x_m + dir * d * std::cos(pose.yaw_rad),
+                                  pose.y_m + dir * d * std::sin(pose.yaw_rad)});
       if (stall_obstacles_.size() > options_.max_stall_obstacles)
-        stall_obstacles_.erase(stall_obstacles_.begin(),
-                               stall_obstacles_.begin() +
-                                   static_cast<std::ptrdiff_t>(stall_obstacles_.size() - options_.max_stall_obstacles));
+        stall_obstacles_.erase(
+            stall_obstacles_.begin(),
+            stall_obstacles_.begin() + static_cast<std::ptrdiff_t>(stall_obstacles_.size() -
+                                                                   options_.max_stall_obstacles));
       phase_ = Phase::BackingUp;
       backup_start_ = pose;
       backup_start_s_ = t_s;
@@ -301,7 +322,8 @@ NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::O
     plan_failed_ = false;
   }
 
-  if (need_plan_ && (!plan_failed_ || t_s - last_plan_attempt_s_ >= options_.replan_retry_period_s)) {
+  if (need_plan_ &&
+      (!plan_failed_ || t_s - last_plan_attempt_s_ >= options_.replan_retry_period_s)) {
     last_plan_attempt_s_ = t_s;
     const bool push = out.recovery == Recovery::PushReplan;
     if (tryPlan(pose, map, is_critical, /*shifted=*/false, /*same_seed=*/push, out)) {

@@ -1,7 +1,3 @@
-#include <ctxsar/robot/ompl_planner.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -19,6 +15,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/ompl_planner.hpp>
 #include <memory>
 #include <string>
 
@@ -29,12 +27,18 @@ namespace og = ompl::geometric;
 
 std::string_view toString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::Solved: return "solved";
-    case PlanStatus::StartOffMap: return "start_off_map";
-    case PlanStatus::StartInCollision: return "start_in_collision";
-    case PlanStatus::GoalOffMap: return "goal_off_map";
-    case PlanStatus::GoalInCollision: return "goal_in_collision";
-    case PlanStatus::NoPathFound: return "no_path_found";
+    case PlanStatus::Solved:
+      return "solved";
+    case PlanStatus::StartOffMap:
+      return "start_off_map";
+    case PlanStatus::StartInCollision:
+      return "start_in_collision";
+    case PlanStatus::GoalOffMap:
+      return "goal_off_map";
+    case PlanStatus::GoalInCollision:
+      return "goal_in_collision";
+    case PlanStatus::NoPathFound:
+      return "no_path_found";
   }
   return "unknown";
 }
@@ -79,12 +83,15 @@ struct Requirement {
   }
 };
 
-const double* xy(const ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
+const double* xy(const ob::State* s) {
+  return s->as<ob::RealVectorStateSpace::StateType>()->values;
+}
 
 /// OMPL's "what is valid" half: reads the clearance field.
 class FieldValidityChecker final : public ob::StateValidityChecker {
  public:
-  FieldValidityChecker(const ob::SpaceInformationPtr& si, const ClearanceField& field, Requirement req)
+  FieldValidityChecker(const ob::SpaceInformationPtr& si, const ClearanceField& field,
+                       Requirement req)
       : ob::StateValidityChecker(si), field_(field), req_(req) {
     specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
   }
@@ -106,7 +113,8 @@ class FieldValidityChecker final : public ob::StateValidityChecker {
 /// RRT*'s own, process-seeded goal-bias draw can be switched off).
 class SeededSampler final : public ob::RealVectorStateSampler {
  public:
-  SeededSampler(const ob::StateSpace* space, std::uint32_t seed, double gx, double gy, double goal_bias)
+  SeededSampler(const ob::StateSpace* space, std::uint32_t seed, double gx, double gy,
+                double goal_bias)
       : ob::RealVectorStateSampler(space), gx_(gx), gy_(gy), goal_bias_(goal_bias) {
     rng_.setLocalSeed(seed);
   }
@@ -127,8 +135,8 @@ class SeededSampler final : public ob::RealVectorStateSampler {
 /// OMPL's path simplifier with its RNG seeded locally.
 class SeededSimplifier final : public og::PathSimplifier {
  public:
-  SeededSimplifier(const ob::SpaceInformationPtr& si, const ob::GoalPtr& goal, const ob::OptimizationObjectivePtr& obj,
-                   std::uint32_t seed)
+  SeededSimplifier(const ob::SpaceInformationPtr& si, const ob::GoalPtr& goal,
+                   const ob::OptimizationObjectivePtr& obj, std::uint32_t seed)
       : og::PathSimplifier(si, goal, obj) {
     rng_.setLocalSeed(seed);
   }
@@ -138,8 +146,8 @@ class SeededSimplifier final : public og::PathSimplifier {
 /// integrated with the midpoint rule at `step_m`.
 class LengthClearanceObjective final : public ob::OptimizationObjective {
  public:
-  LengthClearanceObjective(const ob::SpaceInformationPtr& si, const ClearanceField& field, double weight_m,
-                           double step_m)
+  LengthClearanceObjective(const ob::SpaceInformationPtr& si, const ClearanceField& field,
+                           double weight_m, double step_m)
       : ob::OptimizationObjective(si), field_(field), weight_m_(weight_m), step_m_(step_m) {
     description_ = "path length + clearance";
     setCostThreshold(ob::Cost(0.0));  // never "satisfied": RRT* spends its whole budget
@@ -171,8 +179,8 @@ class LengthClearanceObjective final : public ob::OptimizationObjective {
 
 void requireFinitePositive(double value, const char* field) {
   if (!std::isfinite(value) || value <= 0.0)
-    throw LogicError(std::string("OmplPlannerOptions.") + field + " must be positive and finite, got " +
-                     std::to_string(value));
+    throw LogicError(std::string("OmplPlannerOptions.") + field +
+                     " must be positive and finite, got " + std::to_string(value));
 }
 
 struct Box {
@@ -226,17 +234,20 @@ OmplPlannerOptions OmplPlannerOptions::fine() {
 void OmplPlannerOptions::validate() const {
   requireFinitePositive(robot_radius_m, "robot_radius_m");
   if (!std::isfinite(inflation_m) || inflation_m < 0.0)
-    throw LogicError("OmplPlannerOptions.inflation_m must be finite and >= 0, got " + std::to_string(inflation_m));
+    throw LogicError("OmplPlannerOptions.inflation_m must be finite and >= 0, got " +
+                     std::to_string(inflation_m));
   requireFinitePositive(check_step_cells, "check_step_cells");
   if (max_iterations == 0) throw LogicError("OmplPlannerOptions.max_iterations must be > 0");
   requireFinitePositive(range_m, "range_m");
   if (!std::isfinite(goal_bias) || goal_bias < 0.0 || goal_bias >= 1.0)
-    throw LogicError("OmplPlannerOptions.goal_bias must be in [0, 1), got " + std::to_string(goal_bias));
+    throw LogicError("OmplPlannerOptions.goal_bias must be in [0, 1), got " +
+                     std::to_string(goal_bias));
   if (!std::isfinite(clearance_weight_m) || clearance_weight_m < 0.0)
     throw LogicError("OmplPlannerOptions.clearance_weight_m must be finite and >= 0, got " +
                      std::to_string(clearance_weight_m));
   if (!std::isfinite(planning_margin_m))
-    throw LogicError("OmplPlannerOptions.planning_margin_m must be finite, got " + std::to_string(planning_margin_m));
+    throw LogicError("OmplPlannerOptions.planning_margin_m must be finite, got " +
+                     std::to_string(planning_margin_m));
   requireFinitePositive(waypoint_spacing_m, "waypoint_spacing_m");
   if (cells.occupied_threshold < 1 || cells.occupied_threshold > 100)
     throw LogicError("OmplPlannerOptions.cells.occupied_threshold must be in [1, 100], got " +
@@ -248,11 +259,13 @@ OmplPlanner::OmplPlanner(OmplPlannerOptions options) : options_(options) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 }
 
-std::string_view OmplPlanner::name() const { return options_.setup == OmplSetup::Coarse ? "coarse" : "fine"; }
+std::string_view OmplPlanner::name() const {
+  return options_.setup == OmplSetup::Coarse ? "coarse" : "fine";
+}
 
 PlanResult OmplPlanner::plan(const world::OccupancyGrid& map, const PlanRequest& request) const {
-  if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) || !std::isfinite(request.goal.x_m) ||
-      !std::isfinite(request.goal.y_m))
+  if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) ||
+      !std::isfinite(request.goal.x_m) || !std::isfinite(request.goal.y_m))
     throw LogicError("OmplPlanner::plan: start and goal must be finite");
   const ClearanceField field(map, options_.cells, request.is_critical);
   return plan(field, request);
@@ -265,10 +278,11 @@ PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& req
   const double max_step = 2.0 * (r - kCrossingBoundCells * res);
   if (max_step <= 0.0)
     throw LogicError("OmplPlanner: robot_radius_m " + std::to_string(r) + " is too small for a " +
-                     std::to_string(res) + " m grid (needs > " + std::to_string(kCrossingBoundCells * res) +
+                     std::to_string(res) + " m grid (needs > " +
+                     std::to_string(kCrossingBoundCells * res) +
                      " m so that motions cannot cross obstacle cells)");
-  if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) || !std::isfinite(request.goal.x_m) ||
-      !std::isfinite(request.goal.y_m))
+  if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) ||
+      !std::isfinite(request.goal.x_m) || !std::isfinite(request.goal.y_m))
     throw LogicError("OmplPlanner::plan: start and goal must be finite");
   const double step = std::min(options_.check_step_cells * res, 0.95 * max_step);
 
@@ -287,12 +301,14 @@ PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& req
   if (cg < r) return fail(PlanStatus::GoalInCollision);
 
   const Requirement req{r, r + options_.inflation_m, sx, sy, cs, gx, gy, cg};
-  const Box whole{g.origin_x_m, g.origin_y_m, g.origin_x_m + g.width * res, g.origin_y_m + g.height * res};
+  const Box whole{g.origin_x_m, g.origin_y_m, g.origin_x_m + g.width * res,
+                  g.origin_y_m + g.height * res};
   std::vector<Box> attempts;
   if (options_.planning_margin_m > 0.0) {
     const double m = options_.planning_margin_m;
-    const Box local{std::max(whole.x0, std::min(sx, gx) - m), std::max(whole.y0, std::min(sy, gy) - m),
-                    std::min(whole.x1, std::max(sx, gx) + m), std::min(whole.y1, std::max(sy, gy) + m)};
+    const Box local{
+        std::max(whole.x0, std::min(sx, gx) - m), std::max(whole.y0, std::min(sy, gy) - m),
+        std::min(whole.x1, std::max(sx, gx) + m), std::min(whole.y1, std::max(sy, gy) + m)};
     attempts.push_back(local);
     if (local.x0 > whole.x0 || local.y0 > whole.y0 || local.x1 < whole.x1 || local.y1 < whole.y1)
       attempts.push_back(whole);
@@ -313,9 +329,11 @@ PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& req
     const std::uint64_t attempt_seed = splitmix64(request.seed + 0x51ED * (attempt + 1));
     auto sampler_count = std::make_shared<std::uint64_t>(0);
     const double goal_bias = fine ? options_.goal_bias : 0.0;
-    space->setStateSamplerAllocator([attempt_seed, sampler_count, gx, gy, goal_bias](const ob::StateSpace* s) {
-      return std::make_shared<SeededSampler>(s, subSeed(attempt_seed, ++*sampler_count), gx, gy, goal_bias);
-    });
+    space->setStateSamplerAllocator(
+        [attempt_seed, sampler_count, gx, gy, goal_bias](const ob::StateSpace* s) {
+          return std::make_shared<SeededSampler>(s, subSeed(attempt_seed, ++*sampler_count), gx, gy,
+                                                 goal_bias);
+        });
 
     auto si = std::make_shared<ob::SpaceInformation>(space);
     si->setStateValidityChecker(std::make_shared<FieldValidityChecker>(si, field, req));
@@ -331,7 +349,8 @@ PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& req
     pdef->setStartAndGoalStates(start, goal, 1e-9);
     ob::OptimizationObjectivePtr objective;
     if (fine) {
-      objective = std::make_shared<LengthClearanceObjective>(si, field, options_.clearance_weight_m, res);
+      objective =
+          std::make_shared<LengthClearanceObjective>(si, field, options_.clearance_weight_m, res);
       pdef->setOptimizationObjective(objective);
     }
 
@@ -339,7 +358,8 @@ PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& req
     if (fine) {
       auto rrt_star = std::make_shared<og::RRTstar>(si);
       rrt_star->setRange(options_.range_m);
-      rrt_star->setGoalBias(0.0);  // the seeded sampler biases instead (RRT*'s own RNG is process-seeded)
+      rrt_star->setGoalBias(
+          0.0);  // the seeded sampler biases instead (RRT*'s own RNG is process-seeded)
       planner = rrt_star;
     } else {
       auto rrt_connect = std::make_shared<og::RRTConnect>(si);
@@ -351,7 +371,8 @@ PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& req
 
     std::uint64_t iterations = 0;
     const std::uint64_t budget = options_.max_iterations;
-    const ob::PlannerTerminationCondition ptc([&iterations, budget] { return ++iterations > budget; });
+    const ob::PlannerTerminationCondition ptc(
+        [&iterations, budget] { return ++iterations > budget; });
     const ob::PlannerStatus status = planner->solve(ptc);
     result.iterations += std::min(iterations, budget);
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) continue;
@@ -384,7 +405,8 @@ PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& req
       const int n = std::max(1, static_cast<int>(std::ceil(length / (0.25 * res))));
       for (int k = 1; k <= n; ++k) {
         const double t = static_cast<double>(k) / n;
-        min_clearance = std::min(min_clearance, field.clearanceAt(a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m)));
+        min_clearance = std::min(min_clearance, field.clearanceAt(a.x_m + t * (b.x_m - a.x_m),
+                                                                  a.y_m + t * (b.y_m - a.y_m)));
       }
     }
     result.min_clearance_m = min_clearance;

@@ -1,9 +1,7 @@
-#include <ctxsar/robot/path_follower.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/path_follower.hpp>
 #include <string>
 
 namespace ctxsar::robot {
@@ -11,8 +9,8 @@ namespace {
 
 void requirePositive(double value, const char* field) {
   if (!std::isfinite(value) || value <= 0.0)
-    throw LogicError(std::string("PathFollowerOptions.") + field + " must be positive and finite, got " +
-                     std::to_string(value));
+    throw LogicError(std::string("PathFollowerOptions.") + field +
+                     " must be positive and finite, got " + std::to_string(value));
 }
 
 double dist(const Pose2D& p, const Waypoint& w) { return std::hypot(w.x_m - p.x_m, w.y_m - p.y_m); }
@@ -25,7 +23,8 @@ void PathFollowerOptions::validate() const {
   requirePositive(goal_tolerance_m, "goal_tolerance_m");
   if (goal_tolerance_m > waypoint_tolerance_m)
     throw LogicError("PathFollowerOptions.goal_tolerance_m (" + std::to_string(goal_tolerance_m) +
-                     ") must not exceed waypoint_tolerance_m (" + std::to_string(waypoint_tolerance_m) + ")");
+                     ") must not exceed waypoint_tolerance_m (" +
+                     std::to_string(waypoint_tolerance_m) + ")");
   requirePositive(rotate_in_place_rad, "rotate_in_place_rad");
   if (rotate_in_place_rad > M_PI)
     throw LogicError("PathFollowerOptions.rotate_in_place_rad must be in (0, pi], got " +
@@ -86,14 +85,16 @@ Waypoint PathFollower::carrot(const Pose2D& pose) const {
   for (std::size_t i = next_; i < path_.size(); ++i) {
     const double dx = path_[i].x_m - cur.x_m, dy = path_[i].y_m - cur.y_m;
     const double len = std::hypot(dx, dy);
-    if (len >= remaining && len > 0.0) return {cur.x_m + dx * remaining / len, cur.y_m + dy * remaining / len};
+    if (len >= remaining && len > 0.0)
+      return {cur.x_m + dx * remaining / len, cur.y_m + dy * remaining / len};
     remaining -= len;
     cur = path_[i];
   }
   return path_.back();
 }
 
-VelocityCommand PathFollower::update(const Pose2D& pose, double max_speed_mps, double max_jog_radps) {
+VelocityCommand PathFollower::update(const Pose2D& pose, double max_speed_mps,
+                                     double max_jog_radps) {
   if (!std::isfinite(max_speed_mps) || max_speed_mps <= 0.0)
     throw LogicError("PathFollower::update: max_speed_mps must be positive and finite, got " +
                      std::to_string(max_speed_mps));
@@ -116,7 +117,8 @@ VelocityCommand PathFollower::update(const Pose2D& pose, double max_speed_mps, d
 
   VelocityCommand cmd;
   if (std::abs(alpha) > options_.rotate_in_place_rad) {
-    cmd.omega_radps = std::clamp(options_.heading_gain_per_s * alpha, -max_jog_radps, max_jog_radps);
+    cmd.omega_radps =
+        std::clamp(options_.heading_gain_per_s * alpha, -max_jog_radps, max_jog_radps);
     return cmd;
   }
   // Remaining length along the path, for the approach ramp.
@@ -125,8 +127,8 @@ VelocityCommand PathFollower::update(const Pose2D& pose, double max_speed_mps, d
     remaining += std::hypot(path_[i].x_m - path_[i - 1].x_m, path_[i].y_m - path_[i - 1].y_m);
   double v = max_speed_mps;
   if (remaining < options_.approach_distance_m)
-    v = std::min(max_speed_mps,
-                 std::max(options_.min_approach_speed_mps, max_speed_mps * remaining / options_.approach_distance_m));
+    v = std::min(max_speed_mps, std::max(options_.min_approach_speed_mps,
+                                         max_speed_mps * remaining / options_.approach_distance_m));
   const double curvature = 2.0 * ly / l2;  // pure pursuit: κ = 2 sin(α) / L
   double omega = curvature * v;
   if (std::abs(omega) > max_jog_radps) {  // stay on the arc, slower

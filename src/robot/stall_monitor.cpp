@@ -1,8 +1,6 @@
-#include <ctxsar/robot/stall_monitor.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/stall_monitor.hpp>
 #include <string>
 
 namespace ctxsar::robot {
@@ -10,8 +8,8 @@ namespace {
 
 void requirePositive(double value, const char* field) {
   if (!std::isfinite(value) || value <= 0.0)
-    throw LogicError(std::string("StallMonitorOptions.") + field + " must be positive and finite, got " +
-                     std::to_string(value));
+    throw LogicError(std::string("StallMonitorOptions.") + field +
+                     " must be positive and finite, got " + std::to_string(value));
 }
 
 }  // namespace
@@ -39,16 +37,18 @@ void StallMonitor::reset() {
 }
 
 bool StallMonitor::update(const Pose2D& pose, double t_s, const VelocityCommand& commanded) {
-  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || !std::isfinite(pose.yaw_rad) || !std::isfinite(t_s))
+  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || !std::isfinite(pose.yaw_rad) ||
+      !std::isfinite(t_s))
     throw LogicError("StallMonitor::update: pose and time must be finite");
   if (last_t_ && t_s < *last_t_)
-    throw LogicError("StallMonitor::update: time went backwards (" + std::to_string(t_s) + " s after " +
-                     std::to_string(*last_t_) + " s)");
+    throw LogicError("StallMonitor::update: time went backwards (" + std::to_string(t_s) +
+                     " s after " + std::to_string(*last_t_) + " s)");
   const double dt = last_t_ ? t_s - *last_t_ : 0.0;
   last_t_ = t_s;
 
   if (stalled_ && stall_pose_ &&
-      std::hypot(pose.x_m - stall_pose_->x_m, pose.y_m - stall_pose_->y_m) >= options_.escape_distance_m) {
+      std::hypot(pose.x_m - stall_pose_->x_m, pose.y_m - stall_pose_->y_m) >=
+          options_.escape_distance_m) {
     stalled_ = false;
     last_escape_s_ = t_s;
     anchor_ = pose;
@@ -62,9 +62,10 @@ bool StallMonitor::update(const Pose2D& pose, double t_s, const VelocityCommand&
     without_progress_s_ = 0.0;
     return stalled_;
   }
-  const bool progressed =
-      std::hypot(pose.x_m - anchor_->x_m, pose.y_m - anchor_->y_m) >= options_.progress_distance_m ||
-      std::abs(std::remainder(pose.yaw_rad - anchor_->yaw_rad, 2.0 * M_PI)) >= options_.progress_angle_rad;
+  const bool progressed = std::hypot(pose.x_m - anchor_->x_m, pose.y_m - anchor_->y_m) >=
+                              options_.progress_distance_m ||
+                          std::abs(std::remainder(pose.yaw_rad - anchor_->yaw_rad, 2.0 * M_PI)) >=
+                              options_.progress_angle_rad;
   if (progressed) {
     anchor_ = pose;
     without_progress_s_ = 0.0;

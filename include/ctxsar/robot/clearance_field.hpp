@@ -4,10 +4,9 @@
 /// (Felzenszwalb & Huttenlocher 2012) of the obstacle cells, queried in O(1). It is what the
 /// planners' validity checkers and the fine planner's clearance objective read.
 
+#include <cmath>
 #include <ctxsar/robot/path_planner.hpp>
 #include <ctxsar/world/nav2_map.hpp>
-
-#include <cmath>
 #include <vector>
 
 namespace ctxsar::robot {

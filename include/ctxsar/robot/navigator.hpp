@@ -5,14 +5,13 @@
 /// within MAX_SPEED and MAX_JOG, and reports stalls and planning failures as typed statuses. It
 /// knows nothing about Prolog or rules: its parameters arrive as numbers and enums.
 
+#include <cstdint>
 #include <ctxsar/robot/laser_scan.hpp>  // Pose2D
 #include <ctxsar/robot/ompl_planner.hpp>
 #include <ctxsar/robot/path_follower.hpp>
 #include <ctxsar/robot/path_planner.hpp>
 #include <ctxsar/robot/stall_monitor.hpp>
 #include <ctxsar/world/nav2_map.hpp>
-
-#include <cstdint>
 #include <memory>
 #include <optional>
 #include <random>
@@ -88,11 +87,11 @@ std::string_view toString(Recovery recovery);
 
 /// One step's result.
 struct NavigatorOutput {
-  VelocityCommand command;                   ///< bounded by the current NavigatorParams
+  VelocityCommand command;  ///< bounded by the current NavigatorParams
   NavStatus status = NavStatus::Idle;
   PlanStatus plan_status = PlanStatus::Solved;  ///< of the last planning attempt
   Recovery recovery = Recovery::None;
-  bool replanned = false;                    ///< a new path was adopted in this step
+  bool replanned = false;  ///< a new path was adopted in this step
 };
 
 /// Owned and stepped by the S loop's thread; the const getters may be called concurrently with
@@ -105,7 +104,8 @@ class Navigator {
   /// Uses the given planners (owned), e.g. fakes in tests. robot_radius_m and the like are still
   /// read from options.coarse / options.fine. Throws ctxsar::LogicError on invalid options or a
   /// null planner.
-  Navigator(NavigatorOptions options, std::unique_ptr<PathPlanner> coarse, std::unique_ptr<PathPlanner> fine);
+  Navigator(NavigatorOptions options, std::unique_ptr<PathPlanner> coarse,
+            std::unique_ptr<PathPlanner> fine);
 
   /// Takes effect at the next update(). A change of motion_planner replans with the new setup.
   /// Throws ctxsar::LogicError on invalid params (the previous ones stay).
@@ -146,9 +146,11 @@ class Navigator {
 
  private:
   enum class Phase { Normal, BackingUp };
-  bool tryPlan(const Pose2D& pose, const world::OccupancyGrid& map, const CriticalQuery& is_critical,
-               bool shifted, bool same_seed, NavigatorOutput& out);
-  bool pathBlocked(const Pose2D& pose, const world::OccupancyGrid& map, const CriticalQuery& is_critical) const;
+  bool tryPlan(const Pose2D& pose, const world::OccupancyGrid& map,
+               const CriticalQuery& is_critical, bool shifted, bool same_seed,
+               NavigatorOutput& out);
+  bool pathBlocked(const Pose2D& pose, const world::OccupancyGrid& map,
+                   const CriticalQuery& is_critical) const;
   bool nearStallObstacle(double x_m, double y_m) const;
   const OmplPlannerOptions& setupOptions() const;
   NavigatorOutput finish(NavigatorOutput out);

@@ -4,10 +4,9 @@
 /// OMPL stays behind this header (pimpl-free: the planner keeps only its options and builds the
 /// OMPL objects inside each plan() call). docs/navigation.md explains every default.
 
+#include <cstdint>
 #include <ctxsar/robot/clearance_field.hpp>
 #include <ctxsar/robot/path_planner.hpp>
-
-#include <cstdint>
 #include <string_view>
 
 namespace ctxsar::robot {

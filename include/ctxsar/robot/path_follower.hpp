@@ -4,10 +4,9 @@
 /// commands bounded by the navigator's MAX_SPEED and MAX_JOG (Table 2), tracks which waypoints
 /// have been reached and answers "what is the next waypoint" (the rule function plan(Cur, Next)).
 
+#include <cstddef>
 #include <ctxsar/robot/laser_scan.hpp>  // Pose2D
 #include <ctxsar/robot/path_planner.hpp>
-
-#include <cstddef>
 #include <optional>
 #include <vector>
 

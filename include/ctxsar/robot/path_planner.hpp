@@ -5,10 +5,9 @@
 /// setups) plus fakes in tests, hence the small abstract interface. Frames: every coordinate is
 /// in the world (map) frame, metres, as the grids of include/ctxsar/world/grid.hpp.
 
+#include <cstdint>
 #include <ctxsar/robot/laser_scan.hpp>  // Pose2D
 #include <ctxsar/world/nav2_map.hpp>
-
-#include <cstdint>
 #include <functional>
 #include <string_view>
 #include <vector>
@@ -45,9 +44,9 @@ std::string_view toString(PlanStatus status);
 
 /// One planning query. The grid itself is passed to plan() by reference.
 struct PlanRequest {
-  Pose2D start;              ///< the robot's pose (yaw is ignored by the geometric planners)
-  Waypoint goal;             ///< where the path must end
-  CriticalQuery is_critical; ///< extra cells to avoid (optional)
+  Pose2D start;               ///< the robot's pose (yaw is ignored by the geometric planners)
+  Waypoint goal;              ///< where the path must end
+  CriticalQuery is_critical;  ///< extra cells to avoid (optional)
   /// Seeds every random choice of this query: the same seed, map and request give the same
   /// path, in any process and in any order of calls.
   std::uint64_t seed = 1;

@@ -4,9 +4,8 @@
 /// This is the numeric fact the Td/c layer turns into the rule symbol robotStalled (Table 1,
 /// "detected by: motion planner").
 
-#include <ctxsar/robot/laser_scan.hpp>  // Pose2D
+#include <ctxsar/robot/laser_scan.hpp>     // Pose2D
 #include <ctxsar/robot/path_follower.hpp>  // VelocityCommand
-
 #include <optional>
 
 namespace ctxsar::robot {

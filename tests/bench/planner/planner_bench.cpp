@@ -4,12 +4,11 @@
 //
 //   ctxsar_planner_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
-#include <ctxsar/robot/clearance_field.hpp>
-#include <ctxsar/robot/ompl_planner.hpp>
-
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <ctxsar/robot/clearance_field.hpp>
+#include <ctxsar/robot/ompl_planner.hpp>
 #include <random>
 #include <string>
 
@@ -59,7 +58,8 @@ const OccupancyGrid& rubbleMap() {
       const double x = u(rng) * kSize, y = u(rng) * kSize, r = 0.1 + 0.4 * u(rng);
       for (double dy = -r; dy <= r; dy += kRes)
         for (double dx = -r; dx <= r; dx += kRes)
-          if (dx * dx + dy * dy <= r * r) fill(g, x + dx, y + dy, x + dx, y + dy, OccupancyGrid::kOccupied);
+          if (dx * dx + dy * dy <= r * r)
+            fill(g, x + dx, y + dy, x + dx, y + dy, OccupancyGrid::kOccupied);
     }
     // Unexplored quarter (unknown cells count as free for planning).
     fill(g, 75.0, 75.0, 100.0, 100.0, OccupancyGrid::kUnknown);

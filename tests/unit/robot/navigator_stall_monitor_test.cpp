@@ -1,10 +1,8 @@
-#include <ctxsar/robot/stall_monitor.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/stall_monitor.hpp>
 
 namespace ctxsar::robot {
 namespace {

@@ -1,10 +1,8 @@
-#include <ctxsar/robot/navigator.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/navigator.hpp>
 #include <functional>
 
 #include "planner_test_grids.hpp"
@@ -216,7 +214,7 @@ TEST(Navigator, ReplansWhenTheMapBlocksThePath) {
   Pose2D pose{1.0, 3.0, 0.0};
   bool blocked_once = false;
   const auto trace = run(nav, pose, map, 120.0, {}, [&](double t, Navigator&) {
-    if (t >= 2.0 && !blocked_once) {  // a newly mapped wall across the straight path
+    if (t >= 2.0 && !blocked_once) {      // a newly mapped wall across the straight path
       fillRect(map, 5.9, 1.5, 6.1, 6.0);  // leaves a 1.45 m pass at the bottom
       blocked_once = true;
     }
@@ -268,7 +266,7 @@ TEST(Navigator, CoarseKeepsPushingIntoWhatStalledIt) {
     pushes += o.recovery == Recovery::PushReplan ? 1 : 0;
     EXPECT_GE(o.command.v_mps, 0.0);  // never reverses
   }
-  EXPECT_GE(pushes, 5);  // every recovery_period_s while stuck
+  EXPECT_GE(pushes, 5);                                // every recovery_period_s while stuck
   EXPECT_GT(trace.outputs.back().command.v_mps, 0.0);  // still pushing forward
   EXPECT_TRUE(nav.stallObstacles().empty());
 }
@@ -319,7 +317,8 @@ TEST(Navigator, SameSeedSameInputsGiveTheSameCommands) {
     runs.push_back(run(nav, {1.5, 1.5, 0.0}, map, 60.0).outputs);
   }
   ASSERT_EQ(runs[0].size(), runs[1].size());
-  for (std::size_t k = 0; k < runs[0].size(); ++k) EXPECT_EQ(runs[0][k].command, runs[1][k].command) << k;
+  for (std::size_t k = 0; k < runs[0].size(); ++k)
+    EXPECT_EQ(runs[0][k].command, runs[1][k].command) << k;
 }
 
 TEST(Navigator, RejectsNonsenseOptions) {

@@ -1,8 +1,7 @@
-#include <ctxsar/robot/ompl_planner.hpp>
+#include <gtest/gtest.h>
 
 #include <ctxsar/core/error.hpp>
-
-#include <gtest/gtest.h>
+#include <ctxsar/robot/ompl_planner.hpp>
 
 #include "planner_test_grids.hpp"
 
@@ -42,7 +41,8 @@ OccupancyGrid sCorridor() {
   return g;
 }
 
-void expectSoundPath(const OccupancyGrid& g, const PlanResult& r, const PlanRequest& q, double radius_m) {
+void expectSoundPath(const OccupancyGrid& g, const PlanResult& r, const PlanRequest& q,
+                     double radius_m) {
   ASSERT_EQ(r.status, PlanStatus::Solved);
   ASSERT_GE(r.path.size(), 2u);
   EXPECT_DOUBLE_EQ(r.path.front().x_m, q.start.x_m);
@@ -131,7 +131,8 @@ TEST(OmplPlanner, SameSeedSameMapGivesTheSamePathDifferentSeedsDiffer) {
 TEST(OmplPlanner, StartAndGoalProblemsAreTypedStatuses) {
   const auto g = wallWithGap(1.6);
   const OmplPlanner planner(OmplPlannerOptions::coarse());
-  EXPECT_EQ(planner.plan(g, request(6.0, 1.0, 10.0, 3.0)).status, PlanStatus::StartInCollision);  // in the wall
+  EXPECT_EQ(planner.plan(g, request(6.0, 1.0, 10.0, 3.0)).status,
+            PlanStatus::StartInCollision);  // in the wall
   EXPECT_EQ(planner.plan(g, request(6.0 - 0.1 - 0.2, 1.0, 10.0, 3.0)).status,
             PlanStatus::StartInCollision);  // 0.2 m from the wall < 0.25 m radius
   EXPECT_EQ(planner.plan(g, request(-1.0, 1.0, 10.0, 3.0)).status, PlanStatus::StartOffMap);
@@ -168,7 +169,8 @@ TEST(OmplPlanner, CriticalCellsAreAvoided) {
   const OmplPlanner planner(OmplPlannerOptions::coarse());
   const auto r = planner.plan(g, q);
   ASSERT_EQ(r.status, PlanStatus::Solved);
-  for (const auto& w : r.path) EXPECT_FALSE(w.x_m > 4.2 && w.x_m < 5.8 && w.y_m < 4.5) << w.x_m << ", " << w.y_m;
+  for (const auto& w : r.path)
+    EXPECT_FALSE(w.x_m > 4.2 && w.x_m < 5.8 && w.y_m < 4.5) << w.x_m << ", " << w.y_m;
   q.is_critical = [](double x, double) { return x > 4.5 && x < 5.5; };  // no way across
   EXPECT_EQ(planner.plan(g, q).status, PlanStatus::NoPathFound);
 }

@@ -1,11 +1,9 @@
-#include <ctxsar/robot/path_follower.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/path_follower.hpp>
 
 namespace ctxsar::robot {
 namespace {
@@ -36,7 +34,8 @@ std::vector<Waypoint> lPath() {
 
 double segmentDistance(const Pose2D& p, Waypoint a, Waypoint b) {
   const double sx = b.x_m - a.x_m, sy = b.y_m - a.y_m;
-  const double t = std::clamp(((p.x_m - a.x_m) * sx + (p.y_m - a.y_m) * sy) / (sx * sx + sy * sy), 0.0, 1.0);
+  const double t =
+      std::clamp(((p.x_m - a.x_m) * sx + (p.y_m - a.y_m) * sy) / (sx * sx + sy * sy), 0.0, 1.0);
   return std::hypot(p.x_m - a.x_m - t * sx, p.y_m - a.y_m - t * sy);
 }
 
@@ -48,7 +47,8 @@ struct Run {
   std::vector<std::size_t> next_indices;
 };
 
-Run drive(PathFollower& f, Pose2D pose, double max_speed, double max_jog, double dt = 0.05, double limit_s = 120.0) {
+Run drive(PathFollower& f, Pose2D pose, double max_speed, double max_jog, double dt = 0.05,
+          double limit_s = 120.0) {
   Run run;
   for (double t = 0; t < limit_s; t += dt) {
     const auto cmd = f.update(pose, max_speed, max_jog);
@@ -62,8 +62,9 @@ Run drive(PathFollower& f, Pose2D pose, double max_speed, double max_jog, double
     run.max_v = std::max(run.max_v, std::abs(cmd.v_mps));
     run.max_omega = std::max(run.max_omega, std::abs(cmd.omega_radps));
     pose = integrate(pose, cmd, dt);
-    run.max_deviation_m = std::max(run.max_deviation_m, std::min(segmentDistance(pose, {0, 0}, {6, 0}),
-                                                                 segmentDistance(pose, {6, 0}, {6, 4})));
+    run.max_deviation_m = std::max(
+        run.max_deviation_m,
+        std::min(segmentDistance(pose, {0, 0}, {6, 0}), segmentDistance(pose, {6, 0}, {6, 4})));
   }
   return run;
 }

@@ -1,10 +1,8 @@
-#include <ctxsar/robot/clearance_field.hpp>
-
-#include <ctxsar/core/error.hpp>
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/clearance_field.hpp>
 #include <random>
 
 #include "planner_test_grids.hpp"
@@ -21,7 +19,8 @@ TEST(ClearanceField, MatchesBruteForceOnARandomGrid) {
   std::uniform_int_distribution<int> pick(0, 99);
   for (auto& v : g.data) {
     const int p = pick(rng);
-    v = p < 4 ? OccupancyGrid::kOccupied : (p < 10 ? OccupancyGrid::kUnknown : OccupancyGrid::kFree);
+    v = p < 4 ? OccupancyGrid::kOccupied
+              : (p < 10 ? OccupancyGrid::kUnknown : OccupancyGrid::kFree);
   }
   const ClearanceField field(g, {});
   const double res = 0.1;
@@ -30,9 +29,11 @@ TEST(ClearanceField, MatchesBruteForceOnARandomGrid) {
       double best = 1e9;
       for (int jy = 0; jy < g.geometry.height; ++jy)
         for (int jx = 0; jx < g.geometry.width; ++jx)
-          if (g.at({jx, jy}) == OccupancyGrid::kOccupied) best = std::min(best, std::hypot(ix - jx, iy - jy));
+          if (g.at({jx, jy}) == OccupancyGrid::kOccupied)
+            best = std::min(best, std::hypot(ix - jx, iy - jy));
       const double expected = best == 0.0 ? 0.0 : (best - 0.5) * res;
-      ASSERT_NEAR(field.clearanceAt((ix + 0.5) * res, (iy + 0.5) * res), expected, 1e-5) << ix << ", " << iy;
+      ASSERT_NEAR(field.clearanceAt((ix + 0.5) * res, (iy + 0.5) * res), expected, 1e-5)
+          << ix << ", " << iy;
     }
 }
 
@@ -46,7 +47,8 @@ TEST(ClearanceField, UnknownCriticalAndOffGridCells) {
   const ClearanceField obstacle_unknown(g, strict);
   EXPECT_EQ(obstacle_unknown.clearanceAt(1.05, 0.55), 0.0);
   EXPECT_TRUE(obstacle_unknown.isObstacleAt(1.05, 0.55));
-  EXPECT_NEAR(obstacle_unknown.clearanceAt(1.35, 0.55), 0.25, 1e-6);  // 3 cells away: 2.5 cells to its face
+  EXPECT_NEAR(obstacle_unknown.clearanceAt(1.35, 0.55), 0.25,
+              1e-6);  // 3 cells away: 2.5 cells to its face
   const ClearanceField critical(g, {}, [](double x, double) { return x < 0.1; });
   EXPECT_NEAR(critical.clearanceAt(0.55, 0.3), 0.45, 1e-6);
   EXPECT_FALSE(critical.contains(-0.01, 0.5));

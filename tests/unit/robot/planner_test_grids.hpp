@@ -2,11 +2,10 @@
 // Synthetic occupancy grids and path checks shared by the navigator's tests (planner, follower,
 // navigator). Header-only; not a test binary (the glob builds *_test.cpp only).
 
-#include <ctxsar/robot/path_planner.hpp>
-#include <ctxsar/world/nav2_map.hpp>
-
 #include <cmath>
 #include <cstdint>
+#include <ctxsar/robot/path_planner.hpp>
+#include <ctxsar/world/nav2_map.hpp>
 #include <string>
 #include <vector>
 
@@ -36,7 +35,8 @@ inline void fillRect(world::OccupancyGrid& g, double x0, double y0, double x1, d
 
 /// Walls of one cell around the border.
 inline void addBorder(world::OccupancyGrid& g) {
-  const double w = g.geometry.width * g.geometry.resolution_m, h = g.geometry.height * g.geometry.resolution_m;
+  const double w = g.geometry.width * g.geometry.resolution_m,
+               h = g.geometry.height * g.geometry.resolution_m;
   const double c = g.geometry.resolution_m;
   fillRect(g, 0, 0, w, c);
   fillRect(g, 0, h - c, w, h);
@@ -49,7 +49,8 @@ inline int cellValueAt(const world::OccupancyGrid& g, double x, double y) {
   const double res = g.geometry.resolution_m;
   const int ix = static_cast<int>(std::floor((x - g.geometry.origin_x_m) / res));
   const int iy = static_cast<int>(std::floor((y - g.geometry.origin_y_m) / res));
-  if (ix < 0 || iy < 0 || ix >= g.geometry.width || iy >= g.geometry.height) return world::OccupancyGrid::kOccupied;
+  if (ix < 0 || iy < 0 || ix >= g.geometry.width || iy >= g.geometry.height)
+    return world::OccupancyGrid::kOccupied;
   return g.at({ix, iy});
 }
 
@@ -65,8 +66,8 @@ inline std::string firstCrossing(const world::OccupancyGrid& g, const std::vecto
       const double t = static_cast<double>(k) / n;
       const double x = a.x_m + t * (b.x_m - a.x_m), y = a.y_m + t * (b.y_m - a.y_m);
       if (cellValueAt(g, x, y) == world::OccupancyGrid::kOccupied)
-        return "segment " + std::to_string(i) + " crosses an occupied cell at (" + std::to_string(x) + ", " +
-               std::to_string(y) + ")";
+        return "segment " + std::to_string(i) + " crosses an occupied cell at (" +
+               std::to_string(x) + ", " + std::to_string(y) + ")";
     }
   }
   return "";
@@ -74,12 +75,14 @@ inline std::string firstCrossing(const world::OccupancyGrid& g, const std::vecto
 
 /// Smallest distance from any point of `path` (sampled at a tenth of a cell) to the centre of an
 /// occupied cell, minus half a cell: a brute-force check independent of ClearanceField.
-inline double bruteForceClearance(const world::OccupancyGrid& g, const std::vector<Waypoint>& path) {
+inline double bruteForceClearance(const world::OccupancyGrid& g,
+                                  const std::vector<Waypoint>& path) {
   const double res = g.geometry.resolution_m;
   std::vector<std::pair<double, double>> obstacles;
   for (int iy = 0; iy < g.geometry.height; ++iy)
     for (int ix = 0; ix < g.geometry.width; ++ix)
-      if (g.at({ix, iy}) == world::OccupancyGrid::kOccupied) obstacles.emplace_back((ix + 0.5) * res, (iy + 0.5) * res);
+      if (g.at({ix, iy}) == world::OccupancyGrid::kOccupied)
+        obstacles.emplace_back((ix + 0.5) * res, (iy + 0.5) * res);
   double best = 1e9;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const Waypoint a = path[i], b = path[i + 1];
@@ -88,7 +91,8 @@ inline double bruteForceClearance(const world::OccupancyGrid& g, const std::vect
     for (int k = 0; k <= n; ++k) {
       const double t = static_cast<double>(k) / n;
       const double x = a.x_m + t * (b.x_m - a.x_m), y = a.y_m + t * (b.y_m - a.y_m);
-      for (const auto& [ox, oy] : obstacles) best = std::min(best, std::hypot(x - ox, y - oy) - res / 2);
+      for (const auto& [ox, oy] : obstacles)
+        best = std::min(best, std::hypot(x - ox, y - oy) - res / 2);
     }
   }
   return best;
