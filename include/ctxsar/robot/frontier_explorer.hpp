@@ -65,7 +65,10 @@ struct FrontierTerms {
   std::function<double(double x_m, double y_m)> victim_value;   ///< 0 worthless … 1 best
 };
 
-/// `invalidate_frontier`, asked once per candidate frontier per cycle (true: discard it).
+/// `invalidate_frontier`, asked once per candidate frontier per cycle (true: discard it). It
+/// runs synchronously on the thread that calls FrontierExplorer::update (the S loop's), so it
+/// must be quick and must not wait for the context loop: e.g. answer from the last context
+/// cycle's per-frontier decisions, or from a query that is cheap on that thread.
 using FrontierInvalidator = std::function<bool(const Frontier&)>;
 
 /// The recommended a priori terms (docs/mapping.md §3): mobility cost Easy 0, Medium 0.5,
