@@ -174,7 +174,8 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
   const world::GridGeometry& g = map.geometry;
   const std::size_t n = static_cast<std::size_t>(std::max(0, g.width)) *
                         static_cast<std::size_t>(std::max(0, g.height));
-  if (map.data.size() != n || !(g.resolution_m > 0.0)) {
+  // 3e8 cells keeps every index and every octile distance (<= 14 per cell) in 32 bits.
+  if (map.data.size() != n || !(g.resolution_m > 0.0) || n > 300'000'000) {
     throw LogicError("FrontierExplorer::update: map has " + std::to_string(map.data.size()) +
                      " cells, geometry " + std::to_string(g.width) + " x " +
                      std::to_string(g.height) + " at resolution " + std::to_string(g.resolution_m) +

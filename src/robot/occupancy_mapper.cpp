@@ -56,6 +56,11 @@ OccupancyMapper::OccupancyMapper(OccupancyMapperOptions options) : options_(opti
   require(std::isfinite(o.no_return_clear_range_m) && o.no_return_clear_range_m >= 0.0,
           "no_return_clear_range_m", o.no_return_clear_range_m, "a finite value >= 0");
 
+  const double cells =
+      std::ceil(o.size_x_m / o.resolution_m) * std::ceil(o.size_y_m / o.resolution_m);
+  require(cells <= 4e8, "size_x_m * size_y_m / resolution_m^2", cells,
+          "at most 400 000 000 cells (about 1.6 GB of layers)");
+
   hit_ = toFixed(o.log_odds_hit);
   miss_ = toFixed(o.log_odds_miss);
   min_ = toFixed(o.log_odds_min);
@@ -136,8 +141,6 @@ bool OccupancyMapper::integrate(const LaserScan& scan, const Pose2D& robot_pose)
     ix = static_cast<long>(std::floor((x - g.origin_x_m) * inv_res));
     iy = static_cast<long>(std::floor((y - g.origin_y_m) * inv_res));
   };
-  long sx, sy;
-  cellOf(sensor.x_m, sensor.y_m, sx, sy);
   const double clear_range = std::min(scan.range_max_m, options_.no_return_clear_range_m);
 
   auto mark = [&](long ix, long iy, std::uint8_t bit) {
@@ -147,6 +150,14 @@ bool OccupancyMapper::integrate(const LaserScan& scan, const Pose2D& robot_pose)
     scan_mark_[index] |= bit;
   };
 
+  // The grid's rectangle in the world frame, for clipping each beam (Liang-Barsky) so that the
+  // walk is bounded by the grid whatever the range or the sensor's position.
+  const double gx0 = g.origin_x_m, gy0 = g.origin_y_m;
+  const double gx1 = gx0 + g.width * g.resolution_m, gy1 = gy0 + g.height * g.resolution_m;
+  auto clampCell = [&](long& ix, long& iy) {
+    ix = std::clamp<long>(ix, 0, g.width - 1);
+    iy = std::clamp<long>(iy, 0, g.height - 1);
+  };
   for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
     const float r = scan.ranges_m[i];
     if (std::isfinite(r) && r < scan.range_min_m) continue;
@@ -154,13 +165,32 @@ bool OccupancyMapper::integrate(const LaserScan& scan, const Pose2D& robot_pose)
     const double length = hit ? static_cast<double>(r) : clear_range;
     if (length <= 0.0) continue;
     const double a = sensor.yaw_rad + scan.angleOf(i);
-    long ex, ey;
-    cellOf(sensor.x_m + length * std::cos(a), sensor.y_m + length * std::sin(a), ex, ey);
-    // Bresenham from the sensor's cell to the end cell; the end cell is a hit or, without a
-    // return, the last free cell.
-    long x = sx, y = sy;
-    const long dx = std::labs(ex - sx), dy = -std::labs(ey - sy);
-    const long stepx = sx < ex ? 1 : -1, stepy = sy < ey ? 1 : -1;
+    const double ddx = length * std::cos(a), ddy = length * std::sin(a);
+    double t0 = 0.0, t1 = 1.0;
+    auto clip = [&](double p, double q) {  // the part of the segment where p * t <= q
+      if (p == 0.0) return q >= 0.0;
+      const double t = q / p;
+      if (p < 0.0) {
+        t0 = std::max(t0, t);
+      } else {
+        t1 = std::min(t1, t);
+      }
+      return t0 <= t1;
+    };
+    if (!clip(-ddx, sensor.x_m - gx0) || !clip(ddx, gx1 - sensor.x_m) ||
+        !clip(-ddy, sensor.y_m - gy0) || !clip(ddy, gy1 - sensor.y_m)) {
+      continue;  // the beam misses the grid
+    }
+    const bool ends_inside = t1 >= 1.0;
+    long x, y, ex, ey;
+    cellOf(sensor.x_m + t0 * ddx, sensor.y_m + t0 * ddy, x, y);
+    cellOf(sensor.x_m + t1 * ddx, sensor.y_m + t1 * ddy, ex, ey);
+    clampCell(x, y);
+    clampCell(ex, ey);
+    // Bresenham from the first cell to the end cell; the end cell is a hit or, without a
+    // return (or beyond the border), the last free cell.
+    const long dx = std::labs(ex - x), dy = -std::labs(ey - y);
+    const long stepx = x < ex ? 1 : -1, stepy = y < ey ? 1 : -1;
     long err = dx + dy;
     while (x != ex || y != ey) {
       mark(x, y, kMarkMiss);
@@ -174,7 +204,7 @@ bool OccupancyMapper::integrate(const LaserScan& scan, const Pose2D& robot_pose)
         y += stepy;
       }
     }
-    mark(ex, ey, hit ? kMarkHit : kMarkMiss);
+    mark(ex, ey, hit && ends_inside ? kMarkHit : kMarkMiss);
   }
 
   for (const std::uint32_t index : scan_touched_) {

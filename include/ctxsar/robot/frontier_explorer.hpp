@@ -133,7 +133,8 @@ class FrontierExplorer {
   /// One cycle on `map` (100 occupied, 0 free, -1 unknown; other values > 50 count as
   /// occupied, 1..50 as free) from the robot at (x, y), world frame. The wavefront starts at
   /// the robot's cell whatever its value. A robot off the grid finds no frontier. Throws
-  /// ctxsar::LogicError when the map's data size disagrees with its geometry.
+  /// ctxsar::LogicError when the map's data size disagrees with its geometry or it has more
+  /// than 3e8 cells.
   const ExplorationResult& update(const world::OccupancyGrid& map, double robot_x_m,
                                   double robot_y_m);
 

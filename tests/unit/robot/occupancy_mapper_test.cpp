@@ -167,6 +167,23 @@ TEST(OccupancyMapper, BeamsAreClippedAtTheBorder) {
   EXPECT_EQ(at(m2, 20, 10), OccupancyGrid::kOccupied);
 }
 
+TEST(OccupancyMapper, AnAbsurdlyLongBeamStopsAtTheBorderAndAMissingBeamDoesNothing) {
+  auto o = smallMap();
+  o.no_return_clear_range_m = 1e9;
+  OccupancyMapper m(o);
+  LaserScan s = oneBeam(1e8f);
+  s.range_max_m = 1e9;
+  m.integrate(s, Pose2D{1.05, 1.05, 0.0});  // 1e9 cells long: must not walk them
+  EXPECT_EQ(at(m, 99, 10), OccupancyGrid::kFree) << "a hit beyond the border is no hit";
+  EXPECT_EQ(m.knownCellCount(), 90u);
+  OccupancyMapper m2(smallMap());
+  m2.integrate(oneBeam(3.0f, M_PI), Pose2D{-1.0, 1.05, 0.0});  // outside, looking away
+  EXPECT_EQ(m2.knownCellCount(), 0u);
+  auto huge = smallMap();
+  huge.resolution_m = 0.0002;  // 50 000 x 25 000 cells
+  EXPECT_THROW(OccupancyMapper{huge}, LogicError);
+}
+
 TEST(OccupancyMapper, ASquareRoomIsMappedClosed) {
   OccupancyMapper m(smallMap());
   // Room [1.05, 4.05]² m (walls through cell centres), robot at its centre; exact ranges.
