@@ -49,7 +49,7 @@ struct MapChanges {
 class OccupancyMapper {
  public:
   /// Throws ctxsar::LogicError naming the field when an option is non-finite or out of range
-  /// (resolution <= 0, sizes <= 0 or above 100 000 cells a side, hit <= 0, miss >= 0,
+  /// (resolution <= 0, sizes <= 0 or above 100 000 cells a side or 4e8 in all, hit <= 0, miss >= 0,
   /// min >= 0 >= max ordering violated, thresholds outside [min, max] or free >= occupied).
   explicit OccupancyMapper(OccupancyMapperOptions options = {});
 
