@@ -24,7 +24,9 @@
             bounded_call/3,            % :Goal, +InferenceLimit, +Token
             full_cycle/5,              % +Module, +Why, +FrontierIds, -Decisions, -FrontierDecisions
             explain_cycle_error/6,     % +Module, +Error, +Limit, +FrontierIds, -Kind, -Line
+            explain_cycle_error/7,     % ... and +Token for the wall-clock watchdog
             exception_message/2,       % +Error, -Message
+            ask/4,                     % +GoalText, +Max, +Limit, -Solutions
             function/2                 % ?Name, ?Arity
           ]).
 :- use_module(library(lists)).
@@ -307,7 +309,7 @@ directive(function(Spec), Line, M, D0, D) :- !,
 directive(Dir, _, _, D, D) :-
     allowed_directive(Dir), !.
 directive(Dir, Line, _, D, [d(Line, error, Msg)|D]) :-
-    format(string(Msg), "directive not allowed in a rule file: ~q (allowed: function/1, discontiguous/1, use_module(library(L)) for L in lists, apply, aggregate, pairs)", [Dir]).
+    format(string(Msg), "directive not allowed in a rule file: ~W (allowed: function/1, discontiguous/1, use_module(library(L)) for L in lists, apply, aggregate, pairs)", [Dir, [quoted(true), ignore_ops(true)]]).
 
 %   rule_diags(+Line, +Cond, +Assigns, +VarNames, +Singletons, -Diags)
 %   The checks of one rule that need no other rule: the assignments and singleton variables.
@@ -595,9 +597,40 @@ safety_diags(M, Rules, Helpers, Diags) :-
     sort(D3, Diags).
 
 unsafe_diag(M, Goal, Line, d(Line, error, Msg)) :-
+    blocking_call(M, Goal, Name/Arity), !,
+    format(string(Msg), "~q/~d blocks the context loop: rules may not sleep or wait", [Name, Arity]).
+unsafe_diag(M, Goal, Line, d(Line, error, Msg)) :-
     catch(( safe_goal(M:Goal) -> fail ; Msg = "the rule cannot be proven safe" ),
           E,
           unsafe_message(E, Msg)).
+
+%   Calls that sandbox allows but that block without inferences, so that neither the inference
+%   limit nor the wall-clock backstop (which acts between inferences) could stop them.
+blocking(sleep/1).
+blocking(thread_get_message/1).
+blocking(thread_get_message/2).
+blocking(thread_get_message/3).
+blocking(thread_join/1).
+blocking(thread_join/2).
+
+blocking_call(M, Goal, PI) :-
+    reachable_goal(M, Goal, [], G),
+    functor(G, Name, Arity),
+    PI = Name/Arity,
+    blocking(PI), !.
+
+%   reachable_goal(+M, +Goal, +Seen, -G): G is a goal called by Goal, directly or through the
+%   rule file's helper predicates.
+reachable_goal(M, Goal, Seen, G) :-
+    body_goal(Goal, G0),
+    callable(G0),
+    (   G = G0
+    ;   functor(G0, N, A), \+ memberchk(N/A, Seen),
+        current_predicate(M:N/A), functor(H, N, A),
+        \+ predicate_property(M:H, imported_from(_)),
+        clause(M:H, B),
+        reachable_goal(M, B, [N/A|Seen], G)
+    ).
 
 unsafe_message(error(permission_error(call, sandboxed, G), _), Msg) :- !,
     strip_module(G, _, Plain),
@@ -695,8 +728,15 @@ full_cycle(M, Why, Ids, Ds, Fs) :-
 %   the normal cycle pays nothing for it; the snapshot is immutable, so the retry sees the
 %   same state.
 explain_cycle_error(M, E, Limit, Ids, Kind, Line) :-
+    explain_cycle_error(M, E, Limit, Ids, explain, Kind, Line).
+
+%   With Token, the watchdog can stop a rule that is slow without inferences while it is
+%   being retried; that rule is then the one located.
+explain_cycle_error(M, E, Limit, Ids, Token, Kind, Line) :-
+    nb_setval(ctxsar_cycle, Token),
     error_kind(E, Kind),
-    (   locate_rule_error(M, Limit, Ids, Line0) -> Line = Line0 ; Line = 0 ).
+    (   locate_rule_error(M, Limit, Ids, Line0) -> Line = Line0 ; Line = 0 ),
+    nb_setval(ctxsar_cycle, none).
 
 error_kind(ctxsar_limit(inferences, _), inferences) :- !.
 error_kind(ctxsar_limit(time, _), time) :- !.
@@ -731,3 +771,38 @@ exception_message(ctxsar_error(Text), Msg) :- !,
     format(string(Msg), "~w", [Text]).
 exception_message(E, Msg) :-
     message_string(E, Msg).
+
+		 /*******************************
+		 *      INTERACTIVE QUERIES     *
+		 *******************************/
+
+%   Queries typed by a user or a test run in module ctxsar_ask, which sees the functions.
+:- initialization(( set_module(ctxsar_ask:base(system)),
+                    add_import_module(ctxsar_ask, ctxsar_fn, end) )).
+
+%!  ask(+GoalText, +Max, +Limit, -Solutions) is det.
+%   Runs a goal written in the rule language (function notation included) on the calling
+%   thread's snapshot, bounded by Limit inferences; Solutions holds up to Max strings
+%   "X = value, Y = value" ("true" for a solution without variables).
+ask(Text, Max, Limit, Solutions) :-
+    string_codes(Text, Codes0),
+    bang_equal(Codes0, Codes),
+    string_codes(Text1, Codes),
+    term_string(G, Text1, [variable_names(Vs), module(ctxsar_syntax)]),
+    expand_body(G, ctxsar_ask, G1),
+    findnsols(Max, S,
+              ( call_with_inference_limit(ctxsar_ask:G1, Limit, R),
+                (   R == inference_limit_exceeded
+                ->  throw(ctxsar_limit(inferences, Limit))
+                ;   true
+                ),
+                solution_text(Vs, S) ),
+              Solutions0),
+    !,
+    Solutions = Solutions0.
+
+solution_text([], "true") :- !.
+solution_text(Vs, S) :-
+    findall(T, ( member(N = V, Vs), \+ sub_atom(N, 0, _, _, '_'), nonvar(V),
+                 format(string(T), "~w = ~W", [N, V, [quoted(true)]]) ), Ts),
+    (   Ts == [] -> S = "true" ; atomic_list_concat(Ts, ', ', A), atom_string(A, S) ).

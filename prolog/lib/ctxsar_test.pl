@@ -74,13 +74,13 @@ decision(P, V) :- decision(P, V, _).
 decision(P, V, Line) :-
     rules(M),
     cycle(M, false, Ds),
-    member(d(P, V, Line, _), Ds).
+    (   nonvar(P) -> memberchk(d(P, V, Line, _), Ds) ; member(d(P, V, Line, _), Ds) ).
 
 frontier_decision(F, P, V) :- frontier_decision(F, P, V, _).
 frontier_decision(F, P, V, Line) :-
     rules(M),
     frontier_cycle(M, false, [F], [f(F, Ds)]),
-    member(d(P, V, Line, _), Ds).
+    (   nonvar(P) -> memberchk(d(P, V, Line, _), Ds) ; member(d(P, V, Line, _), Ds) ).
 
 %!  run_test_file(+File, -Passed) is det.
 %   Loads one .plt file, runs its tests, unloads it. Passed is true or false; a file that does

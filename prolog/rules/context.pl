@@ -7,13 +7,14 @@
       1. the robot is stalled                  (Table 4, row 3)
       2. a hazard is ahead, or the battery is low (Table 1's elevation symbols; §4.2 battery)
       3. where the robot is about to drive      (§3: the next waypoint's mobility)
-      4. it has just escaped a stall            (§3)
-      5. what to do about the victim at hand    (§4.2 heuristics; Table 4, row 4)
-      6. which frontiers not to explore         (§4.2: critical zones)
-      7. the robot's zone                       (Table 4, rows 1-2; Table 3)
+      4. what to do about the victim at hand    (§4.2 heuristics; Table 4, row 4)
+      5. which frontiers not to explore         (§4.2: critical zones)
+      6. the robot's zone, slowest first        (Table 4, row 2; §3 just escaped a stall;
+                                                 Table 4, row 1; §3 easy next waypoint; Table 3)
 
-    so that, e.g., "hard terrain next → lowSpeed" beats "easy zone → highSpeed", and a stall's
-    low speed beats everything. docs/rules.md explains each choice. Rules marked "ctxsar" are
+    so that, e.g., "hard terrain next → lowSpeed" beats "easy zone → highSpeed", a hard zone's
+    lowSpeed beats "just escaped a stall → mediumSpeed", and a stall's low speed beats
+    everything. docs/rules.md explains each choice. Rules marked "ctxsar" are
     this project's additions to the paper's published rules.
 */
 
@@ -51,13 +52,7 @@ then go_to_comm = true.
 if   now(T), robotPose(Cur, T), plan(Cur, Next), mobility(Next) == hardMobility
 then max_speed = lowSpeed.
 
-% ---- 4. Just escaped a stall (§3) -----------------------------------------------------------
-
-% Stalled 5 s ago, free now: moderately increase the speed, not to stall again.
-if   now(T), robotStalled(T - 5), \+ robotStalled(T)
-then max_speed = mediumSpeed.
-
-% ---- 5. The victim at hand (§4.2; Table 4, row 4) -------------------------------------------
+% ---- 4. The victim at hand (§4.2; Table 4, row 4) -------------------------------------------
 
 % A possible victim in a hard victim-detection zone: photos from several points of view.
 if   currentVictim(V), detectedVictimPos(V, VPos), victims(VPos) == hardIdVictims
@@ -78,7 +73,7 @@ then increase_snap_distance = true.
 if   currentVictim(_), now(T), robotPose(Cur, T), plan(Cur, Next), mobility(Next) == hardMobility
 then take_snapshot = true.
 
-% ---- 6. Frontiers not to explore (§4.2; asked per frontier) ---------------------------------
+% ---- 5. Frontiers not to explore (§4.2; asked per frontier) ---------------------------------
 
 % A frontier in a hard mobility zone of the a priori map.
 if   frontier(F), mobility(frontierPos(F)) == hardMobility
@@ -88,15 +83,7 @@ then invalidate_frontier = true.
 if   frontier(F), critical(frontierPos(F))
 then invalidate_frontier = true.
 
-% ---- 7. The robot's zone (Table 4, rows 1-2; Table 3) ---------------------------------------
-
-% Table 4, row 1: easy mobility, easy victims. (Its MOB_WEIGHT = lowMobWeight and
-% VICT_WEIGHT = highVictWeight are Table 3's cell for the same zone, below; MULTI_PHOTO is
-% Table 2's off.)
-if   mobility(robotPos) == easyMobility, victims(robotPos) == easyIdVictims
-then [max_speed = highSpeed, max_jog = highJog, motion_planner = coarsePlanner,
-      scan_match = on, map_enabled = true, elevation_mapper = on,
-      dist_weight = highDistWeight, multi_photo = off].
+% ---- 6. The robot's zone (Table 4, rows 1-2; Table 3) ---------------------------------------
 
 % Table 4, row 2: hard mobility, hard victims: slow and precise; the laser is corrupted by
 % the tilting robot, so neither map nor scan-match. (Weights: Table 3's cell below.)
@@ -109,6 +96,18 @@ then [max_speed = lowSpeed, max_jog = lowJog, motion_planner = finePlanner,
 % hard/hard row; the paper's text applies it to hard mobility in general).
 if   mobility(robotPos) == hardMobility
 then [max_speed = lowSpeed, max_jog = lowJog, motion_planner = finePlanner].
+
+% §3: just escaped a stall. Stalled 5 s ago, free now: moderately increase the speed, not to stall again.
+if   now(T), robotStalled(T - 5), \+ robotStalled(T)
+then max_speed = mediumSpeed.
+
+% Table 4, row 1: easy mobility, easy victims. (Its MOB_WEIGHT = lowMobWeight and
+% VICT_WEIGHT = highVictWeight are Table 3's cell for the same zone, below; MULTI_PHOTO is
+% Table 2's off.)
+if   mobility(robotPos) == easyMobility, victims(robotPos) == easyIdVictims
+then [max_speed = highSpeed, max_jog = highJog, motion_planner = coarsePlanner,
+      scan_match = on, map_enabled = true, elevation_mapper = on,
+      dist_weight = highDistWeight, multi_photo = off].
 
 % §3: the next waypoint is in easy mobility: drive fast.
 if   now(T), robotPose(Cur, T), plan(Cur, Next), mobility(Next) == easyMobility

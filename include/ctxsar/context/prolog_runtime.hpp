@@ -6,9 +6,13 @@
 
 #include <filesystem>
 #include <memory>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace ctxsar::context {
+
+struct ContextSnapshot;
 
 struct PrologRuntimeOptions {
   /// The folder holding lib/ (the rule language, schema.pl, tcd.pl). Empty: $CTXSAR_PROLOG_DIR,
@@ -48,6 +52,14 @@ class PrologRuntime {
   /// Calls a goal written as text in module user, once; returns whether it succeeded.
   /// Throws ctxsar::RuntimeError with Prolog's message when it raises. For tools and tests.
   bool callText(const std::string& goal) const;
+
+  /// Runs a goal written in the rule language (function notation included, e.g.
+  /// "mobility(robotPos) == hardMobility" or "detectedVictim(V)") on a snapshot, bounded by
+  /// inference_limit inferences. Returns up to max_solutions strings "X = value, ..." ("true"
+  /// for a solution without variables); empty when the goal fails. Throws ctxsar::RuntimeError
+  /// with Prolog's message when the goal raises (a type_error, an unknown predicate, the limit).
+  std::vector<std::string> query(const ContextSnapshot* snapshot, const std::string& goal,
+                                 std::size_t max_solutions = 100, std::uint64_t inference_limit = 1000000) const;
 
   struct Impl;
 

@@ -4,8 +4,10 @@
 #include "bridge.hpp"
 
 #include <ctxsar/context/prolog_runtime.hpp>
+#include <ctxsar/context/snapshot.hpp>
 #include <ctxsar/core/error.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <clocale>
 #include <csignal>
@@ -216,6 +218,36 @@ bool PrologRuntime::callText(const std::string& goal) const {
   bool ok = impl_->callText(goal, &error);
   if (!ok && !error.empty()) throw RuntimeError(error);
   return ok;
+}
+
+}  // namespace ctxsar::context
+
+namespace ctxsar::context {
+
+std::vector<std::string> PrologRuntime::query(const ContextSnapshot* snapshot, const std::string& goal,
+                                              std::size_t max_solutions, std::uint64_t inference_limit) const {
+  ensureEngine();
+  static predicate_t ask = PL_predicate("ask", 4, "ctxsar_rules");
+  prolog::SnapshotScope scope(snapshot);
+  std::vector<std::string> out;
+  std::string error;
+  fid_t fid = PL_open_foreign_frame();
+  term_t a = PL_new_term_refs(4);
+  PL_unify_chars(a, PL_STRING | REP_UTF8, goal.size(), goal.c_str());
+  PL_put_int64(a + 1, static_cast<std::int64_t>(std::max<std::size_t>(1, max_solutions)));
+  PL_put_uint64(a + 2, inference_limit);
+  qid_t q = PL_open_query(nullptr, PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION, ask, a);
+  if (PL_next_solution(q)) {
+    term_t list = PL_copy_term_ref(a + 3), head = PL_new_term_ref();
+    while (PL_get_list(list, head, list)) out.push_back(prolog::textOf(head));
+  } else if (term_t ex = PL_exception(q)) {
+    error = prolog::exceptionMessage(ex);
+    if (error.empty()) error = "the query raised an exception";
+  }
+  PL_cut_query(q);
+  PL_discard_foreign_frame(fid);
+  if (!error.empty()) throw RuntimeError(error);
+  return out;
 }
 
 }  // namespace ctxsar::context

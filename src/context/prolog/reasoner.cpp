@@ -169,7 +169,7 @@ struct Reasoner::Impl {
     p_bounded = PL_predicate("bounded_call", 3, "ctxsar_rules");
     p_load = PL_predicate("load_rule_file", 3, "ctxsar_rules");
     p_drop = PL_predicate("drop_rule_module", 1, "ctxsar_rules");
-    p_explain = PL_predicate("explain_cycle_error", 6, "ctxsar_rules");
+    p_explain = PL_predicate("explain_cycle_error", 7, "ctxsar_rules");
     last_good = defaultDecisions(schema);
     if (options.inference_limit == 0) throw LogicError("ReasonerOptions::inference_limit must be positive");
     if (!(options.time_limit_s > 0.0)) throw LogicError("ReasonerOptions::time_limit_s must be positive");
@@ -320,19 +320,20 @@ struct Reasoner::Impl {
 
   // On the error path: which kind, and which rule (re-run alone, bounded).
   void explain(atom_t module, term_t ex, term_t ids, CycleError::Kind& kind, int& line) const {
-    term_t a = PL_new_term_refs(6);
+    term_t a = PL_new_term_refs(7);
     PL_put_atom(a, module);
     PL_put_term(a + 1, ex);
     PL_put_uint64(a + 2, options.inference_limit);
     PL_put_term(a + 3, ids);
     std::int64_t token = watchdog->start(PL_thread_self());
+    PL_put_int64(a + 4, token);
     qid_t q = PL_open_query(nullptr, PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION, p_explain, a);
     if (PL_next_solution(q)) {
       atom_t k = 0;
-      PL_get_atom(a + 4, &k);
+      PL_get_atom(a + 5, &k);
       if (k == atom_inferences) kind = CycleError::Kind::InferenceLimit;
       else if (k == atom_time) kind = CycleError::Kind::TimeLimit;
-      PL_get_integer(a + 5, &line);
+      PL_get_integer(a + 6, &line);
     }
     PL_cut_query(q);
     watchdog->finish(token);

@@ -1,0 +1,2 @@
+:- initialization(halt).
+if true then max_speed = lowSpeed.
