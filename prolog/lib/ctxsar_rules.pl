@@ -250,6 +250,11 @@ compile_items(Items, M, Diags) :-
     collect_rule_diags(Rules, RuleDiags0),
     append(RuleDiags0, ShadowDiags, RuleDiags),
     maplist(assert_rule(M), Rules),
+    %   Static code runs faster than dynamic clauses (no logical-update-view checks).
+    (   predicate_property(M:'$ctxsar_rule'(_, _, _, _), number_of_clauses(N)), N > 0
+    ->  compile_predicates([M:'$ctxsar_rule'/4])
+    ;   true                                 % no rules: keep it dynamic, so calls just fail
+    ),
     helper_diags(M, Helpers, HelperDiags),
     safety_diags(M, Rules, Helpers, SafetyDiags),
     append([Diags0, RuleDiags, HelperDiags, SafetyDiags], Diags).
@@ -600,6 +605,9 @@ unsafe_diag(M, Goal, Line, d(Line, error, Msg)) :-
     blocking_call(M, Goal, Name/Arity), !,
     format(string(Msg), "~q/~d blocks the context loop: rules may not sleep or wait", [Name, Arity]).
 unsafe_diag(M, Goal, Line, d(Line, error, Msg)) :-
+    stateful_call(M, Goal, Name/Arity), !,
+    format(string(Msg), "~q/~d changes state between cycles: a cycle must depend on its snapshot only", [Name, Arity]).
+unsafe_diag(M, Goal, Line, d(Line, error, Msg)) :-
     catch(( safe_goal(M:Goal) -> fail ; Msg = "the rule cannot be proven safe" ),
           E,
           unsafe_message(E, Msg)).
@@ -612,6 +620,26 @@ blocking(thread_get_message/2).
 blocking(thread_get_message/3).
 blocking(thread_join/1).
 blocking(thread_join/2).
+
+%   Calls that sandbox allows but that would let one cycle change what the next decides, so
+%   that replaying a recorded mission would not give the recorded decisions.
+stateful(assert/1).
+stateful(asserta/1).
+stateful(assertz/1).
+stateful(retract/1).
+stateful(retractall/1).
+stateful(nb_setval/2).
+stateful(b_setval/2).
+stateful(flag/3).
+stateful(recorda/3).
+stateful(recordz/3).
+stateful(erase/1).
+
+stateful_call(M, Goal, PI) :-
+    reachable_goal(M, Goal, [], G),
+    functor(G, Name, Arity),
+    PI = Name/Arity,
+    stateful(PI), !.
 
 blocking_call(M, Goal, PI) :-
     reachable_goal(M, Goal, [], G),

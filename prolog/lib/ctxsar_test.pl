@@ -26,6 +26,9 @@
 :- use_module(library(plunit)).
 :- use_module(ctxsar_rules).
 
+%   decision/2,3 and frontier_decision/3,4 run within the reasoner's default bound of 200000
+%   inferences, so a runaway rule fails its test instead of hanging the run.
+
 :- dynamic current_rules/1, test_dir/1.
 
 resolve(File, Abs) :-
@@ -73,13 +76,13 @@ rules(M) :-
 decision(P, V) :- decision(P, V, _).
 decision(P, V, Line) :-
     rules(M),
-    cycle(M, false, Ds),
+    bounded_call(cycle(M, false, Ds), 200000, test),
     (   nonvar(P) -> memberchk(d(P, V, Line, _), Ds) ; member(d(P, V, Line, _), Ds) ).
 
 frontier_decision(F, P, V) :- frontier_decision(F, P, V, _).
 frontier_decision(F, P, V, Line) :-
     rules(M),
-    frontier_cycle(M, false, [F], [f(F, Ds)]),
+    bounded_call(frontier_cycle(M, false, [F], [f(F, Ds)]), 200000, test),
     (   nonvar(P) -> memberchk(d(P, V, Line, _), Ds) ; member(d(P, V, Line, _), Ds) ).
 
 %!  run_test_file(+File, -Passed) is det.

@@ -38,10 +38,6 @@ then [max_speed = lowSpeed, max_jog = lowJog, motion_planner = finePlanner].
 if   bigRamp
 then [max_speed = lowSpeed, motion_planner = finePlanner].
 
-% ctxsar: a small ramp is passable, but not at top speed.
-if   smallRamp
-then max_speed = mediumSpeed.
-
 % §4.2: low battery — go back to a communication point to report what was found.
 if   now(T), batteryLevel(T) < 0.2
 then go_to_comm = true.
@@ -96,6 +92,11 @@ then [max_speed = lowSpeed, max_jog = lowJog, motion_planner = finePlanner,
 % hard/hard row; the paper's text applies it to hard mobility in general).
 if   mobility(robotPos) == hardMobility
 then [max_speed = lowSpeed, max_jog = lowJog, motion_planner = finePlanner].
+
+% ctxsar: a small ramp is passable, but not at top speed (after every lowSpeed rule, so that a
+% small ramp never raises the speed in hard terrain).
+if   smallRamp
+then max_speed = mediumSpeed.
 
 % §3: just escaped a stall. Stalled 5 s ago, free now: moderately increase the speed, not to stall again.
 if   now(T), robotStalled(T - 5), \+ robotStalled(T)

@@ -54,11 +54,11 @@ int runLint(const LintArgs& args) {
   return kExitOk;
 }
 
-nlohmann::json decisionJson(const Decisions& ds, const Decision& d, bool why) {
+nlohmann::ordered_json decisionJson(const Decisions& ds, const Decision& d, bool why) {
   const auto& v = ds.value(d);
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["value"] = v.symbol;
-  j["numeric"] = v.numeric ? nlohmann::json(*v.numeric) : nlohmann::json(nullptr);
+  j["numeric"] = v.numeric ? nlohmann::ordered_json(*v.numeric) : nlohmann::ordered_json(nullptr);
   if (!v.unit.empty()) j["unit"] = v.unit;
   j["rule"] = ds.ruleOf(d);
   j["module"] = ds.spec(d).module;
@@ -93,13 +93,13 @@ int runEval(const EvalArgs& args) {
   }
   const auto& schema = *ds.schema;
   if (args.json) {
-    nlohmann::json out = nlohmann::json::object();
+    nlohmann::ordered_json out = nlohmann::ordered_json::object();  // schema order
     for (const auto& d : ds.params) out[ds.spec(d).name] = decisionJson(ds, d, args.why);
     for (int p : schema.frontierParams()) {
       const auto& spec = schema.at(p);
       Decision dflt{p, spec.default_index, 0, {}};
       auto j = decisionJson(ds, dflt, args.why);
-      j["frontiers"] = nlohmann::json::array();
+      j["frontiers"] = nlohmann::ordered_json::array();
       for (const auto& f : ds.frontiers)
         for (const auto& d : f.decisions)
           if (d.param == p) {

@@ -59,6 +59,8 @@ struct ReasonerOptions {
 struct EvalOptions {
   bool why = false;        ///< record each condition's bindings
   bool frontiers = true;   ///< ask the per-frontier parameters for each frontier of the snapshot
+  bool params = true;      ///< decide the per-cycle parameters (false: only the frontiers, as the
+                           ///< explorer asks them)
 };
 
 /// The outcome of one context cycle run with cycle().

@@ -182,7 +182,10 @@ foreign_t pl_robotPose(term_t a0, int, control_t) {
 foreign_t pl_plan(term_t a0, int, control_t) {
   SNAPSHOT_OR_RAISE;
   if (s->plan.empty()) return FALSE;
-  return unifyPos(a0, s->robot_pose.x_m, s->robot_pose.y_m) && unifyPos(a0 + 1, s->plan[0].x_m, s->plan[0].y_m);
+  atom_t cur;
+  bool is_robot_pos = PL_get_atom(a0, &cur) && cur == atoms().robotPos;  // plan(robotPos, Next)
+  return (is_robot_pos || unifyPos(a0, s->robot_pose.x_m, s->robot_pose.y_m)) &&
+         unifyPos(a0 + 1, s->plan[0].x_m, s->plan[0].y_m);
 }
 
 foreign_t pl_detectedVictim(term_t a0, int, control_t ctx) {

@@ -7,7 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <map>
+#include <algorithm>
 #include <mutex>
 #include <thread>
 #include <unordered_map>
@@ -39,12 +39,19 @@ struct RuleModule {
   std::uint64_t generation = 0;
 };
 
-// The wall-clock backstop. A cycle registers (its Prolog thread, a token, a deadline); a cycle
-// still running at its deadline gets thread_signal(Thread, abort_cycle(Token, Limit)), which
-// throws only if that same cycle is still running (the token), so a late signal is harmless.
+// The wall-clock backstop. A cycle registers (its Prolog thread, a token, a deadline); the
+// watchdog polls a few times per limit (never woken by a cycle, so a cycle costs two short
+// lock-protected vector operations) and a cycle still running at its deadline gets
+// thread_signal(Thread, abort_cycle(Token, Limit)), which throws only if that same cycle is
+// still running (the token), so a late signal is harmless.
 class Watchdog {
  public:
-  Watchdog(const PrologRuntime& runtime, double limit_s) : runtime_(runtime), limit_s_(limit_s) {
+  Watchdog(const PrologRuntime& runtime, double limit_s)
+      : runtime_(runtime),
+        limit_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit_s))),
+        poll_(std::min<Clock::duration>(limit_ / 4, std::chrono::milliseconds(50))),
+        limit_s_(limit_s) {
+    running_.reserve(16);
     thread_ = std::thread([this] { run(); });
   }
   ~Watchdog() {
@@ -57,45 +64,48 @@ class Watchdog {
   }
 
   std::int64_t start(int prolog_thread) {
-    std::int64_t token = next_token_.fetch_add(1) + 1;
-    {
-      std::lock_guard lock(mutex_);
-      running_[token] = {prolog_thread, Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                            std::chrono::duration<double>(limit_s_))};
-    }
-    cv_.notify_one();
+    std::int64_t token = next_token_.fetch_add(1, std::memory_order_relaxed) + 1;
+    std::lock_guard lock(mutex_);
+    running_.push_back({token, prolog_thread, Clock::now() + limit_});
     return token;
   }
   void finish(std::int64_t token) {
     std::lock_guard lock(mutex_);
-    running_.erase(token);
+    for (auto& e : running_)
+      if (e.token == token) {
+        e = running_.back();
+        running_.pop_back();
+        return;
+      }
   }
 
  private:
   struct Entry {
+    std::int64_t token;
     int prolog_thread;
     Clock::time_point deadline;
   };
 
   void run() {
     runtime_.ensureEngine();
+    std::vector<Entry> overdue;
     std::unique_lock lock(mutex_);
     while (!stop_) {
-      if (running_.empty()) {
-        cv_.wait(lock);
-        continue;
+      cv_.wait_for(lock, poll_);
+      auto now = Clock::now();
+      overdue.clear();
+      for (std::size_t i = 0; i < running_.size();) {
+        if (running_[i].deadline <= now) {
+          overdue.push_back(running_[i]);
+          running_[i] = running_.back();
+          running_.pop_back();
+        } else {
+          ++i;
+        }
       }
-      auto first = running_.begin();
-      for (auto it = running_.begin(); it != running_.end(); ++it)
-        if (it->second.deadline < first->second.deadline) first = it;
-      if (Clock::now() < first->second.deadline) {
-        cv_.wait_until(lock, first->second.deadline);
-        continue;
-      }
-      auto [token, entry] = *first;
-      running_.erase(first);
+      if (overdue.empty()) continue;
       lock.unlock();
-      signal(entry.prolog_thread, token);
+      for (const auto& e : overdue) signal(e.prolog_thread, e.token);
       lock.lock();
     }
   }
@@ -110,11 +120,12 @@ class Watchdog {
   }
 
   const PrologRuntime& runtime_;
+  Clock::duration limit_, poll_;
   double limit_s_;
   std::thread thread_;
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::map<std::int64_t, Entry> running_;
+  std::vector<Entry> running_;
   std::atomic<std::int64_t> next_token_{0};
   bool stop_ = false;
 };
@@ -131,7 +142,7 @@ struct Reasoner::Impl {
   std::vector<std::unordered_map<atom_t, int>> value_of_atom;  // per parameter
   atom_t atom_true = 0, atom_false = 0, atom_error = 0, atom_warning = 0;
   atom_t atom_inferences = 0, atom_time = 0;
-  functor_t f_full_cycle = 0, f_colon = 0;
+  functor_t f_full_cycle = 0, f_frontier_cycle = 0, f_colon = 0;
   atom_t atom_ctxsar_rules = 0;
   predicate_t p_bounded = nullptr, p_load = nullptr, p_drop = nullptr, p_explain = nullptr;
 
@@ -165,6 +176,7 @@ struct Reasoner::Impl {
     atom_time = PL_new_atom("time");
     atom_ctxsar_rules = PL_new_atom("ctxsar_rules");
     f_full_cycle = PL_new_functor(PL_new_atom("full_cycle"), 5);
+    f_frontier_cycle = PL_new_functor(PL_new_atom("frontier_cycle"), 4);
     f_colon = PL_new_functor(PL_new_atom(":"), 2);
     p_bounded = PL_predicate("bounded_call", 3, "ctxsar_rules");
     p_load = PL_predicate("load_rule_file", 3, "ctxsar_rules");
@@ -280,7 +292,8 @@ struct Reasoner::Impl {
     }
     term_t a = PL_new_term_refs(3);  // bounded_call(ctxsar_rules:Goal, Limit, Token)
     term_t inner = PL_new_term_ref(), mod = PL_new_term_ref();
-    PL_cons_functor_v(inner, f_full_cycle, c);
+    if (opts.params) PL_cons_functor_v(inner, f_full_cycle, c);
+    else PL_cons_functor(inner, f_frontier_cycle, c, c + 1, c + 2, c + 4);
     PL_put_atom(mod, atom_ctxsar_rules);
     PL_cons_functor(a, f_colon, mod, inner);
     PL_put_uint64(a + 1, options.inference_limit);
@@ -294,7 +307,7 @@ struct Reasoner::Impl {
     CycleError::Kind kind = CycleError::Kind::RuleException;
     int line = 0;
     if (rc) {
-      if (!readDecisions(c + 3, opts.why, out.params)) error = "the rule library returned malformed decisions";
+      if (opts.params && !readDecisions(c + 3, opts.why, out.params)) error = "the rule library returned malformed decisions";
       term_t list = PL_copy_term_ref(c + 4), head = PL_new_term_ref(), arg = PL_new_term_ref();
       while (error.empty() && PL_get_list(list, head, list)) {
         FrontierDecisions f;

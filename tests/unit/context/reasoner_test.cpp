@@ -95,6 +95,7 @@ TEST(Functions, PoseAndPlan) {
   EXPECT_EQ(ask(s, "robotPose(C, _), plan(C, N), mobility(N) == hardMobility"),
             (Strings{"C = pos(25.0,17.0), N = pos(26.0,17.5)"}));
   EXPECT_TRUE(ask(s, "plan(pos(0, 0), _)").empty());  // Cur is the robot's position
+  EXPECT_EQ(ask(s, "plan(robotPos, N)"), (Strings{"N = pos(26.0,17.5)"}));
   s.plan.clear();
   EXPECT_TRUE(ask(s, "plan(_, _)").empty());
 }
@@ -276,6 +277,16 @@ TEST(Evaluation, TheWallClockBackstopStopsASlowRule) {
     EXPECT_EQ(e.kind(), CycleError::Kind::TimeLimit) << e.what();
     EXPECT_EQ(e.where(), (kRules / "slow.pl").string() + ":3");
   }
+}
+
+TEST(Loading, ARuleThatKeepsStateIsRefused) {
+  Reasoner reasoner(PrologEnvironment::runtime());
+  auto r = reasoner.lint(kRules / "stateful.pl");
+  EXPECT_FALSE(r.ok);
+  bool found = false;
+  for (const auto& d : r.diagnostics)
+    found = found || (d.line == 3 && d.message.find("changes state between cycles") != std::string::npos);
+  EXPECT_TRUE(found);
 }
 
 TEST(Loading, ARuleThatSleepsIsRefused) {
