@@ -48,7 +48,8 @@ install(DIRECTORY prolog/lib prolog/rules DESTINATION ${CMAKE_INSTALL_DATADIR}/c
 install(EXPORT ctxsarTargets NAMESPACE ctxsar:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ctxsar)
 configure_package_config_file(cmake/ctxsarConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ctxsarConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ctxsar)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ctxsar
+  PATH_VARS CMAKE_INSTALL_DATADIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ctxsarConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ctxsarConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/ctxsarConfigVersion.cmake

@@ -28,3 +28,9 @@ endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/prolog/tests/CMakeLists.txt)
   add_subdirectory(${PROJECT_SOURCE_DIR}/prolog/tests ${CMAKE_CURRENT_BINARY_DIR}/prolog_tests)
 endif()
+
+# The exported package config works for a robot project (find_package(ctxsar)).
+add_test(NAME cmake_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cmake_consumer -P ${PROJECT_SOURCE_DIR}/tests/cmake_consumer/run.cmake)
+set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600)
