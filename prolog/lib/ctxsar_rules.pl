@@ -23,6 +23,8 @@
             frontier_cycle/4,          % +Module, +Why, +FrontierIds, -Decisions
             bounded_call/3,            % :Goal, +InferenceLimit, +Token
             full_cycle/5,              % +Module, +Why, +FrontierIds, -Decisions, -FrontierDecisions
+            fast_cycle/4,              % +Module, +FrontierIds, -Decisions, -FrontierDecisions
+            fast_frontier_cycle/3,     % +Module, +FrontierIds, -FrontierDecisions
             explain_cycle_error/6,     % +Module, +Error, +Limit, +FrontierIds, -Kind, -Line
             explain_cycle_error/7,     % ... and +Token for the wall-clock watchdog
             exception_message/2,       % +Error, -Message
@@ -255,6 +257,7 @@ compile_items(Items, M, Diags) :-
     ->  compile_predicates([M:'$ctxsar_rule'/4])
     ;   true                                 % no rules: keep it dynamic, so calls just fail
     ),
+    generate_cycle(M),
     helper_diags(M, Helpers, HelperDiags),
     safety_diags(M, Rules, Helpers, SafetyDiags),
     append([Diags0, RuleDiags, HelperDiags, SafetyDiags], Diags).
@@ -690,37 +693,61 @@ init_params :-
 %   d(Param, Value, Line, Bindings): Line is the deciding rule's line or 0 for the default;
 %   Bindings is "" unless Why is true, then the condition's variable bindings as a string.
 cycle(M, Why, Ds) :-
-    cycle_params(Ps),
-    decide_all(Ps, M, Why, Ds).
+    M:'$ctxsar_cycle'(Ds0),
+    maplist(with_bindings(Why), Ds0, Ds).
 
-decide_all([], _, _, []).
-decide_all([P|Ps], M, Why, [D|Ds]) :-
-    decide(P, M, Why, D),
-    decide_all(Ps, M, Why, Ds).
+with_bindings(false, d(P, V, L, _), d(P, V, L, "")) :- !.
+with_bindings(true, d(P, V, L, B0), d(P, V, L, B)) :-
+    (   L =:= 0 -> B = "" ; bindings(B0, B) ).
 
-decide(P, M, Why, d(P, V, L, B)) :-
-    (   M:'$ctxsar_rule'(P, V0, L0, B0)
-    ->  V = V0, L = L0, bindings(Why, B0, B)
-    ;   parameter(P, _, _, V, _), L = 0, B = ""
-    ).
-
-bindings(false, _, "") :- !.
-bindings(true, Vs, S) :-
+bindings(Vs, S) :-
     format(string(S), "~W", [Vs, [quoted(true), portray(true), max_depth(10)]]).
 
 %!  frontier_cycle(+Module, +Why, +FrontierIds, -Decisions) is det.
 %   Asks every per-frontier parameter for each frontier, with frontier(F) bound.
 %   Decisions is a list of f(Id, [d(Param, Value, Line, Bindings), ...]).
 frontier_cycle(M, Why, Ids, Ds) :-
-    frontier_params(Ps),
-    frontier_each(Ids, Ps, M, Why, Ds),
+    frontier_each(Ids, M, Why, Ds),
     b_setval(ctxsar_frontier, none).
 
-frontier_each([], _, _, _, []).
-frontier_each([F|Fs], Ps, M, Why, [f(F, D)|Ds]) :-
+frontier_each([], _, _, []).
+frontier_each([F|Fs], M, Why, [f(F, D)|Ds]) :-
     b_setval(ctxsar_frontier, F),
-    decide_all(Ps, M, Why, D),
-    frontier_each(Fs, Ps, M, Why, Ds).
+    M:'$ctxsar_frontier_cycle'(D0),
+    maplist(with_bindings(Why), D0, D),
+    frontier_each(Fs, M, Why, Ds).
+
+%   generate_cycle(+M): compiles, into the rule module, the cycle for its rules:
+%
+%     '$ctxsar_cycle'([d(motion_planner, V1, L1, B1), ...]) :-
+%         (   '$ctxsar_rule'(motion_planner, V1, L1, B1) -> true
+%         ;   V1 = coarsePlanner, L1 = 0, B1 = []          % the schema's default
+%         ),
+%         ...
+%
+%   one call per parameter, module-local, indexed on the parameter: no meta-call, no schema
+%   lookup at run time. '$ctxsar_frontier_cycle'/1 does the same for the per-frontier ones.
+generate_cycle(M) :-
+    cycle_params(Ps),
+    decide_clause('$ctxsar_cycle', Ps, Cycle),
+    frontier_params(Fs),
+    decide_clause('$ctxsar_frontier_cycle', Fs, Frontier),
+    assertz(M:Cycle),
+    assertz(M:Frontier),
+    assertz(M:'$ctxsar_frontiers'([], [])),
+    assertz(M:('$ctxsar_frontiers'([Id|Ids], [f(Id, Decided)|More]) :-
+                  b_setval(ctxsar_frontier, Id),
+                  '$ctxsar_frontier_cycle'(Decided),
+                  '$ctxsar_frontiers'(Ids, More))),
+    compile_predicates([M:'$ctxsar_cycle'/1, M:'$ctxsar_frontier_cycle'/1, M:'$ctxsar_frontiers'/2]).
+
+decide_clause(Name, Ps, (Head :- Body)) :-
+    maplist(decide_goal, Ps, Ds, Goals),
+    Head =.. [Name, Ds],
+    conj(Goals, Body).
+
+decide_goal(P, d(P, V, L, B), ( '$ctxsar_rule'(P, V, L, B) -> true ; V = Default, L = 0, B = [] )) :-
+    parameter(P, _, _, Default, _).
 
 %!  bounded_call(:Goal, +InferenceLimit, +Token) is semidet.
 %   Runs Goal once within InferenceLimit inferences. Throws ctxsar_limit(inferences, Limit) when
@@ -748,6 +775,22 @@ abort_cycle(Token, Seconds) :-
 full_cycle(M, Why, Ids, Ds, Fs) :-
     cycle(M, Why, Ds),
     (   Ids == [] -> Fs = [] ; frontier_cycle(M, Why, Ids, Fs) ).
+
+%!  fast_cycle(+Module, +FrontierIds, -Decisions, -FrontierDecisions) is det.
+%   The C++ bridge's cycle: as full_cycle/5, with the raw binding lists (Name=Value pairs)
+%   left in Decisions for the caller to print when asked, so that nothing is formatted on
+%   the hot path.
+fast_cycle(M, [], Ds, []) :- !,
+    M:'$ctxsar_cycle'(Ds).
+fast_cycle(M, Ids, Ds, Fs) :-
+    M:'$ctxsar_cycle'(Ds),
+    M:'$ctxsar_frontiers'(Ids, Fs),
+    b_setval(ctxsar_frontier, none).
+
+%!  fast_frontier_cycle(+Module, +FrontierIds, -FrontierDecisions) is det.
+fast_frontier_cycle(M, Ids, Fs) :-
+    M:'$ctxsar_frontiers'(Ids, Fs),
+    b_setval(ctxsar_frontier, none).
 
 %!  explain_cycle_error(+Module, +Error, +Limit, +FrontierIds, -Kind, -Line) is det.
 %   Classifies the exception of a failed cycle (Kind: rule_exception, inferences, time) and

@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <mutex>
 #include <thread>
-#include <unordered_map>
 
 namespace ctxsar::context {
 
@@ -138,11 +137,10 @@ struct Reasoner::Impl {
   std::shared_ptr<const Schema> schema;
 
   // Atoms of the schema, for reading decisions back without string compares.
-  std::unordered_map<atom_t, int> param_of_atom;
-  std::vector<std::unordered_map<atom_t, int>> value_of_atom;  // per parameter
+  std::vector<std::vector<atom_t>> value_atoms;  // per parameter, its domain's atoms in order
   atom_t atom_true = 0, atom_false = 0, atom_error = 0, atom_warning = 0;
   atom_t atom_inferences = 0, atom_time = 0;
-  functor_t f_full_cycle = 0, f_frontier_cycle = 0, f_colon = 0;
+  functor_t f_fast_cycle = 0, f_fast_frontier_cycle = 0, f_colon = 0;
   atom_t atom_ctxsar_rules = 0;
   predicate_t p_bounded = nullptr, p_load = nullptr, p_drop = nullptr, p_explain = nullptr;
 
@@ -161,13 +159,9 @@ struct Reasoner::Impl {
 
   Impl(const PrologRuntime& rt, ReasonerOptions opts) : runtime(rt), options(opts), schema(rt.schema()) {
     runtime.ensureEngine();
-    value_of_atom.resize(schema->params().size());
-    for (std::size_t i = 0; i < schema->params().size(); ++i) {
-      const auto& p = schema->params()[i];
-      param_of_atom[PL_new_atom(p.name.c_str())] = static_cast<int>(i);
-      for (std::size_t v = 0; v < p.domain.size(); ++v)
-        value_of_atom[i][PL_new_atom(p.domain[v].symbol.c_str())] = static_cast<int>(v);
-    }
+    value_atoms.resize(schema->params().size());
+    for (std::size_t i = 0; i < schema->params().size(); ++i)
+      for (const auto& v : schema->params()[i].domain) value_atoms[i].push_back(PL_new_atom(v.symbol.c_str()));
     atom_true = PL_new_atom("true");
     atom_false = PL_new_atom("false");
     atom_error = PL_new_atom("error");
@@ -175,8 +169,8 @@ struct Reasoner::Impl {
     atom_inferences = PL_new_atom("inferences");
     atom_time = PL_new_atom("time");
     atom_ctxsar_rules = PL_new_atom("ctxsar_rules");
-    f_full_cycle = PL_new_functor(PL_new_atom("full_cycle"), 5);
-    f_frontier_cycle = PL_new_functor(PL_new_atom("frontier_cycle"), 4);
+    f_fast_cycle = PL_new_functor(PL_new_atom("fast_cycle"), 4);
+    f_fast_frontier_cycle = PL_new_functor(PL_new_atom("fast_frontier_cycle"), 3);
     f_colon = PL_new_functor(PL_new_atom(":"), 2);
     p_bounded = PL_predicate("bounded_call", 3, "ctxsar_rules");
     p_load = PL_predicate("load_rule_file", 3, "ctxsar_rules");
@@ -245,26 +239,31 @@ struct Reasoner::Impl {
     PL_unregister_atom(module);
   }
 
-  // Reads a list of d(Param, Value, Line, Bindings) into decisions; false on a malformed term.
-  bool readDecisions(term_t list_in, bool why, std::vector<Decision>& out) const {
+  // Reads a list of d(Param, Value, Line, Bindings), in the order of `params` (schema order,
+  // as the generated cycle builds it), into decisions; false on a malformed term. Bindings
+  // (a list of Name=Value) are printed only when asked for.
+  bool readDecisions(term_t list_in, const std::vector<int>& params, bool why, std::vector<Decision>& out) const {
     term_t list = PL_copy_term_ref(list_in), head = PL_new_term_ref(), arg = PL_new_term_ref();
-    while (PL_get_list(list, head, list)) {
-      atom_t p = 0, v = 0;
+    out.reserve(params.size());
+    for (int param : params) {
+      if (!PL_get_list(list, head, list)) return false;
+      atom_t v = 0;
       Decision d;
-      if (!PL_get_arg(1, head, arg) || !PL_get_atom(arg, &p)) return false;
-      auto pit = param_of_atom.find(p);
-      if (pit == param_of_atom.end()) return false;
-      d.param = pit->second;
+      d.param = param;
       if (!PL_get_arg(2, head, arg) || !PL_get_atom(arg, &v)) return false;
-      const auto& values = value_of_atom[static_cast<std::size_t>(d.param)];
-      auto vit = values.find(v);
-      if (vit == values.end()) return false;
-      d.value = vit->second;
+      const auto& atoms = value_atoms[static_cast<std::size_t>(param)];
+      for (std::size_t i = 0; i < atoms.size(); ++i)
+        if (atoms[i] == v) d.value = static_cast<int>(i);
+      if (d.value < 0) return false;
       if (!PL_get_arg(3, head, arg) || !PL_get_integer(arg, &d.line)) return false;
-      if (why && PL_get_arg(4, head, arg)) d.bindings = prolog::textOf(arg);
+      if (why && d.line > 0 && PL_get_arg(4, head, arg)) {
+        char* text = nullptr;
+        size_t len = 0;
+        if (PL_get_nchars(arg, &len, &text, CVT_WRITEQ | BUF_STACK | REP_UTF8)) d.bindings.assign(text, len);
+      }
       out.push_back(std::move(d));
     }
-    return true;
+    return PL_get_nil(list);
   }
 
   Decisions evaluate(const ContextSnapshot& snapshot, const EvalOptions& opts) const {
@@ -279,21 +278,20 @@ struct Reasoner::Impl {
     out.time_s = snapshot.time_s;
 
     fid_t fid = PL_open_foreign_frame();
-    term_t c = PL_new_term_refs(5);  // full_cycle(M, Why, Ids, Ds, Fs)
+    term_t c = PL_new_term_refs(4);  // fast_cycle(M, Ids, Ds, Fs)
     PL_put_atom(c, rules_in_force->module);
-    PL_put_atom(c + 1, opts.why ? atom_true : atom_false);
-    PL_put_nil(c + 2);
+    PL_put_nil(c + 1);
     if (opts.frontiers) {
       term_t id = PL_new_term_ref();
       for (auto it = snapshot.frontiers.rbegin(); it != snapshot.frontiers.rend(); ++it) {
         PL_put_integer(id, it->id);
-        PL_cons_list(c + 2, id, c + 2);
+        PL_cons_list(c + 1, id, c + 1);
       }
     }
     term_t a = PL_new_term_refs(3);  // bounded_call(ctxsar_rules:Goal, Limit, Token)
     term_t inner = PL_new_term_ref(), mod = PL_new_term_ref();
-    if (opts.params) PL_cons_functor_v(inner, f_full_cycle, c);
-    else PL_cons_functor(inner, f_frontier_cycle, c, c + 1, c + 2, c + 4);
+    if (opts.params) PL_cons_functor_v(inner, f_fast_cycle, c);
+    else PL_cons_functor(inner, f_fast_frontier_cycle, c, c + 1, c + 3);
     PL_put_atom(mod, atom_ctxsar_rules);
     PL_cons_functor(a, f_colon, mod, inner);
     PL_put_uint64(a + 1, options.inference_limit);
@@ -307,18 +305,19 @@ struct Reasoner::Impl {
     CycleError::Kind kind = CycleError::Kind::RuleException;
     int line = 0;
     if (rc) {
-      if (opts.params && !readDecisions(c + 3, opts.why, out.params)) error = "the rule library returned malformed decisions";
-      term_t list = PL_copy_term_ref(c + 4), head = PL_new_term_ref(), arg = PL_new_term_ref();
+      if (opts.params && !readDecisions(c + 2, schema->cycleParams(), opts.why, out.params))
+        error = "the rule library returned malformed decisions";
+      term_t list = PL_copy_term_ref(c + 3), head = PL_new_term_ref(), arg = PL_new_term_ref();
       while (error.empty() && PL_get_list(list, head, list)) {
         FrontierDecisions f;
         if (!PL_get_arg(1, head, arg) || !PL_get_integer(arg, &f.frontier_id) || !PL_get_arg(2, head, arg) ||
-            !readDecisions(arg, opts.why, f.decisions))
+            !readDecisions(arg, schema->frontierParams(), opts.why, f.decisions))
           error = "the rule library returned malformed frontier decisions";
         out.frontiers.push_back(std::move(f));
       }
     } else if (term_t ex = PL_exception(q)) {
       error = prolog::exceptionMessage(ex);
-      explain(rules_in_force->module, ex, c + 2, kind, line);
+      explain(rules_in_force->module, ex, c + 1, kind, line);
     } else {
       error = "the cycle failed";  // cannot happen: every parameter has a default
     }
