@@ -224,6 +224,7 @@ syntax_item(E, item(0, error(Msg))) :-
 syntax_message(operator_expected, "operator expected (a missing comma, or an unknown operator?)") :- !.
 syntax_message(end_of_clause, "unexpected end of clause") :- !.
 syntax_message(end_of_clause_expected, "end of clause expected (a missing full stop?)") :- !.
+syntax_message(end_of_file, "unexpected end of file (a missing full stop after the last clause?)") :- !.
 syntax_message(What, Text) :- format(string(Text), "~w", [What]).
 
 message_string(E, Msg) :-
@@ -298,7 +299,7 @@ helper_head_diags(Head, Line, _, [d(Line, error, Msg)]) :-
 helper_head_diags(Head, Line, _, [d(Line, error, Msg)]) :-
     predicate_property(system:Head, defined), !,
     functor(Head, Name, Arity),
-    format(string(Msg), "~q/~d is a built-in predicate and cannot be redefined", [Name, Arity]).
+    format(string(Msg), "~q/~d is a built-in or library predicate and cannot be redefined", [Name, Arity]).
 helper_head_diags(Head, Line, _, [d(Line, error, Msg)]) :-
     functor(Head, Name, _),
     sub_atom(Name, 0, _, _, '$'), !,
@@ -321,14 +322,26 @@ directive(Dir, Line, _, D, [d(Line, error, Msg)|D]) :-
 
 %   rule_diags(+Line, +Cond, +Assigns, +VarNames, +Singletons, -Diags)
 %   The checks of one rule that need no other rule: the assignments and singleton variables.
-rule_diags(Line, _Cond, Assigns, Vs, Ss, Diags) :-
+rule_diags(Line, Cond, Assigns, Vs, Ss, Diags) :-
     assignments(Assigns, As, ShapeDiags0),
+    frontier_scope_diags(Line, Cond, As, ScopeDiags),
     maplist(diag_at(Line), ShapeDiags0, ShapeDiags),
     foldl(check_assignment(Line, Vs), As, [], AssignDiagsR),
     reverse(AssignDiagsR, AssignDiags),
     duplicate_diags(As, Line, DupDiags),
     singleton_diags(Ss, Line, SD),
-    append([ShapeDiags, AssignDiags, DupDiags, SD], Diags).
+    append([ShapeDiags, AssignDiags, DupDiags, SD, ScopeDiags], Diags).
+
+%   frontier(F) is bound only while a per-frontier parameter is asked: in a rule that decides a
+%   per-cycle parameter it never holds.
+frontier_scope_diags(Line, Cond, As, Diags) :-
+    findall(d(Line, warning, Msg),
+            ( body_goal(Cond, frontier(_)),
+              member(P = _, As), atom(P),
+              parameter(P, _, _, _, cycle),
+              format(string(Msg), "frontier(F) is bound only for per-frontier parameters (invalidate_frontier): this rule never decides ~w", [P]) ),
+            Diags0),
+    sort(Diags0, Diags).
 
 diag_at(Line, Msg, d(Line, error, Msg)).
 
@@ -415,6 +428,7 @@ check_rule(rule(Line, Cond, Assigns, _, _), shadow(Seen0, D0), shadow(Seen, D)) 
 shadow_one(Line, Cond, P = _, Seen0-D0, Seen-D) :-
     atom(P), !,
     (   member(seen(P, L0, C0), Seen0),
+        L0 \== Line,                       % twice in one rule: reported as a duplicate
         ( always_true(C0) -> Why = always ; C0 =@= Cond -> Why = same )
     ->  (   Why == always
         ->  format(string(Msg), "this rule never decides ~w: the rule at line ~d decides it first and its condition is always true", [P, L0])
