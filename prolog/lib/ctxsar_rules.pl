@@ -152,7 +152,7 @@ new_rule_module(File, M) :-
     set_module(M:base(system)),
     set_module(M:class(temporary)),
     add_import_module(M, ctxsar_fn, end),
-    dynamic(M:'$ctxsar_rule'/4),
+    dynamic(M:'$ctxsar_rule'/5),
     assertz(M:'$ctxsar_file'(File)).
 
 %!  drop_rule_module(+Module) is det.
@@ -254,8 +254,8 @@ compile_items(Items, M, Diags) :-
     append(RuleDiags0, ShadowDiags, RuleDiags),
     maplist(assert_rule(M), Rules),
     %   Static code runs faster than dynamic clauses (no logical-update-view checks).
-    (   predicate_property(M:'$ctxsar_rule'(_, _, _, _), number_of_clauses(N)), N > 0
-    ->  compile_predicates([M:'$ctxsar_rule'/4])
+    (   predicate_property(M:'$ctxsar_rule'(_, _, _, _, _), number_of_clauses(N)), N > 0
+    ->  compile_predicates([M:'$ctxsar_rule'/5])
     ;   true                                 % no rules: keep it dynamic, so calls just fail
     ),
     generate_cycle(M),
@@ -451,11 +451,36 @@ assert_rule(M, rule(Line, Cond, Assigns, Vs, Diags)) :-
     (   ground_errors(Diags)
     ->  true                                   % a rule with errors is not compiled
     ;   expand_body(Cond, M, Body),
+        hoist(Body, H, Fast),
         assignments(Assigns, As, _),
         forall(member(P = V, As),
-               assertz(M:('$ctxsar_rule'(P, V, Line, Vs) :- Body))),
+               assertz(M:('$ctxsar_rule'(P, V, Line, Vs, H) :- Fast))),
         assertz(M:'$ctxsar_rule_source'(Line, Body))
     ).
+
+%   hoist(+Body, ?H, -Fast): the functions that every cycle asks with the same arguments are
+%   computed once per cycle, before any rule runs, and handed to each rule in
+%   H = h(Mobility, Victims, Now): mobility(robotPos, X) becomes X = Mobility, victims(robotPos,
+%   X) becomes X = Victims, now(X) becomes X = Now. They are pure reads of the snapshot, so the
+%   result is the same; Table 3's nine rules then make no foreign call at all.
+hoist(G, _, G) :- var(G), !.
+hoist((A, B), H, (A1, B1)) :- !, hoist(A, H, A1), hoist(B, H, B1).
+hoist((A ; B), H, (A1 ; B1)) :- !, hoist(A, H, A1), hoist(B, H, B1).
+hoist((A -> B), H, (A1 -> B1)) :- !, hoist(A, H, A1), hoist(B, H, B1).
+hoist((A *-> B), H, (A1 *-> B1)) :- !, hoist(A, H, A1), hoist(B, H, B1).
+hoist(\+ A, H, \+ A1) :- !, hoist(A, H, A1).
+hoist(findall(T, A, L), H, findall(T, A1, L)) :- !, hoist(A, H, A1).
+hoist(forall(A, B), H, forall(A1, B1)) :- !, hoist(A, H, A1), hoist(B, H, B1).
+hoist(aggregate_all(S, A, R), H, aggregate_all(S, A1, R)) :- !, hoist(A, H, A1).
+hoist(once(A), H, once(A1)) :- !, hoist(A, H, A1).
+hoist(ignore(A), H, ignore(A1)) :- !, hoist(A, H, A1).
+hoist(mobility(P, X), h(Mob, _, _), X = Mob) :- P == robotPos, !.
+hoist(victims(P, X), h(_, Vic, _), X = Vic) :- P == robotPos, !.
+hoist(now(X), h(_, _, Now), X = Now) :- !.
+hoist(G, _, G).
+
+%   The goal that computes H at the start of a cycle.
+hoisted_goal(h(Mob, Vic, Now), (mobility(robotPos, Mob), victims(robotPos, Vic), now(Now))).
 
 ground_errors(Diags) :-
     memberchk(d(_, error, _), Diags).
@@ -726,8 +751,7 @@ frontier_cycle(M, Why, Ids, Ds) :-
 
 frontier_each([], _, _, []).
 frontier_each([F|Fs], M, Why, [f(F, D)|Ds]) :-
-    b_setval(ctxsar_frontier, F),
-    M:'$ctxsar_frontier_cycle'(D0),
+    M:'$ctxsar_frontiers'([F], [f(F, D0)]),
     maplist(with_bindings(Why), D0, D),
     frontier_each(Fs, M, Why, Ds).
 
@@ -740,27 +764,31 @@ frontier_each([F|Fs], M, Why, [f(F, D)|Ds]) :-
 %         ...
 %
 %   one call per parameter, module-local, indexed on the parameter: no meta-call, no schema
-%   lookup at run time. '$ctxsar_frontier_cycle'/1 does the same for the per-frontier ones.
+%   lookup at run time; the hoisted functions (hoist/3) are computed once, first.
+%   '$ctxsar_frontiers'/2 does the same for the per-frontier parameters of each frontier.
 generate_cycle(M) :-
     cycle_params(Ps),
-    decide_clause('$ctxsar_cycle', Ps, Cycle),
+    hoisted_goal(H, Hoisted),
+    decide_body(Ps, H, Ds, Decide),
+    assertz(M:('$ctxsar_cycle'(Ds) :- Hoisted, Decide)),
     frontier_params(Fs),
-    decide_clause('$ctxsar_frontier_cycle', Fs, Frontier),
-    assertz(M:Cycle),
-    assertz(M:Frontier),
-    assertz(M:'$ctxsar_frontiers'([], [])),
-    assertz(M:('$ctxsar_frontiers'([Id|Ids], [f(Id, Decided)|More]) :-
+    decide_body(Fs, H2, FDs, FDecide),
+    hoisted_goal(H2, Hoisted2),
+    assertz(M:('$ctxsar_frontier_cycle'(H2, FDs) :- FDecide)),
+    assertz(M:('$ctxsar_frontiers'(Ids, Out) :- Hoisted2, '$ctxsar_frontier_loop'(Ids, H2, Out))),
+    assertz(M:'$ctxsar_frontier_loop'([], _, [])),
+    assertz(M:('$ctxsar_frontier_loop'([Id|Rest], HF, [f(Id, Decided)|More]) :-
                   b_setval(ctxsar_frontier, Id),
-                  '$ctxsar_frontier_cycle'(Decided),
-                  '$ctxsar_frontiers'(Ids, More))),
-    compile_predicates([M:'$ctxsar_cycle'/1, M:'$ctxsar_frontier_cycle'/1, M:'$ctxsar_frontiers'/2]).
+                  '$ctxsar_frontier_cycle'(HF, Decided),
+                  '$ctxsar_frontier_loop'(Rest, HF, More))),
+    compile_predicates([ M:'$ctxsar_cycle'/1, M:'$ctxsar_frontier_cycle'/2,
+                         M:'$ctxsar_frontiers'/2, M:'$ctxsar_frontier_loop'/3 ]).
 
-decide_clause(Name, Ps, (Head :- Body)) :-
-    maplist(decide_goal, Ps, Ds, Goals),
-    Head =.. [Name, Ds],
+decide_body(Ps, H, Ds, Body) :-
+    maplist(decide_goal(H), Ps, Ds, Goals),
     conj(Goals, Body).
 
-decide_goal(P, d(P, V, L, B), ( '$ctxsar_rule'(P, V, L, B) -> true ; V = Default, L = 0, B = [] )) :-
+decide_goal(H, P, d(P, V, L, B), ( '$ctxsar_rule'(P, V, L, B, H) -> true ; V = Default, L = 0, B = [] )) :-
     parameter(P, _, _, Default, _).
 
 %!  bounded_call(:Goal, +InferenceLimit, +Token) is semidet.
@@ -842,7 +870,9 @@ locate_rule_error(M, Limit, Ids, Line) :-
     !.
 
 raising_rule(M, P, Limit, Line) :-
-    clause(M:'$ctxsar_rule'(P, _, Line, _), Body),
+    hoisted_goal(H, Hoisted),
+    catch(M:Hoisted, _, fail),
+    clause(M:'$ctxsar_rule'(P, _, Line, _, H), Body),
     catch(call_with_inference_limit(M:Body, Limit, R), _, R = error),
     memberchk(R, [error, inference_limit_exceeded]).
 

@@ -13,7 +13,14 @@
 namespace ctxsar::context::prolog {
 namespace {
 
-thread_local const ContextSnapshot* tl_snapshot = nullptr;
+// initial-exec: every foreign call reads this; the default model for position-independent code
+// goes through __tls_get_addr on each access.
+#if defined(__GNUC__)
+#define CTXSAR_TLS_FAST __attribute__((tls_model("initial-exec")))
+#else
+#define CTXSAR_TLS_FAST
+#endif
+thread_local const ContextSnapshot* tl_snapshot CTXSAR_TLS_FAST = nullptr;
 // A snapshot owned by the thread, set from Prolog with '$set_snapshot'/2 (rules test, REPL).
 thread_local std::shared_ptr<const ContextSnapshot> tl_owned;
 
