@@ -460,9 +460,10 @@ assert_rule(M, rule(Line, Cond, Assigns, Vs, Diags)) :-
 
 %   hoist(+Body, ?H, -Fast): the functions that every cycle asks with the same arguments are
 %   computed once per cycle, before any rule runs, and handed to each rule in
-%   H = h(Mobility, Victims, Now): mobility(robotPos, X) becomes X = Mobility, victims(robotPos,
-%   X) becomes X = Victims, now(X) becomes X = Now. They are pure reads of the snapshot, so the
-%   result is the same; Table 3's nine rules then make no foreign call at all.
+%   H = h(Mobility, Victims, Now, Frontier): mobility(robotPos, X) becomes X = Mobility,
+%   victims(robotPos, X) becomes X = Victims, now(X) becomes X = Now. They are pure reads of the
+%   snapshot, so the result is the same; Table 3's nine rules then make no foreign call at all.
+%   frontier(X) reads the frontier being asked from H too (none in the per-cycle part).
 hoist(G, _, G) :- var(G), !.
 hoist((A, B), H, (A1, B1)) :- !, hoist(A, H, A1), hoist(B, H, B1).
 hoist((A ; B), H, (A1 ; B1)) :- !, hoist(A, H, A1), hoist(B, H, B1).
@@ -474,13 +475,14 @@ hoist(forall(A, B), H, forall(A1, B1)) :- !, hoist(A, H, A1), hoist(B, H, B1).
 hoist(aggregate_all(S, A, R), H, aggregate_all(S, A1, R)) :- !, hoist(A, H, A1).
 hoist(once(A), H, once(A1)) :- !, hoist(A, H, A1).
 hoist(ignore(A), H, ignore(A1)) :- !, hoist(A, H, A1).
-hoist(mobility(P, X), h(Mob, _, _), X = Mob) :- P == robotPos, !.
-hoist(victims(P, X), h(_, Vic, _), X = Vic) :- P == robotPos, !.
-hoist(now(X), h(_, _, Now), X = Now) :- !.
+hoist(mobility(P, X), h(Mob, _, _, _), X = Mob) :- P == robotPos, !.
+hoist(victims(P, X), h(_, Vic, _, _), X = Vic) :- P == robotPos, !.
+hoist(now(X), h(_, _, Now, _), X = Now) :- !.
+hoist(frontier(X), h(_, _, _, F), (integer(F), X = F)) :- !.
 hoist(G, _, G).
 
-%   The goal that computes H at the start of a cycle.
-hoisted_goal(h(Mob, Vic, Now), (mobility(robotPos, Mob), victims(robotPos, Vic), now(Now))).
+%   The goal that computes H at the start of a cycle (Frontier is none there).
+hoisted_goal(h(Mob, Vic, Now, none), (mobility(robotPos, Mob), victims(robotPos, Vic), now(Now))).
 
 ground_errors(Diags) :-
     memberchk(d(_, error, _), Diags).
@@ -772,15 +774,15 @@ generate_cycle(M) :-
     decide_body(Ps, H, Ds, Decide),
     assertz(M:('$ctxsar_cycle'(Ds) :- Hoisted, Decide)),
     frontier_params(Fs),
-    decide_body(Fs, H2, FDs, FDecide),
+    decide_body(Fs, HF, FDs, FDecide),
     hoisted_goal(H2, Hoisted2),
-    assertz(M:('$ctxsar_frontier_cycle'(H2, FDs) :- FDecide)),
+    assertz(M:('$ctxsar_frontier_cycle'(HF, FDs) :- FDecide)),
     assertz(M:('$ctxsar_frontiers'(Ids, Out) :- Hoisted2, '$ctxsar_frontier_loop'(Ids, H2, Out))),
     assertz(M:'$ctxsar_frontier_loop'([], _, [])),
-    assertz(M:('$ctxsar_frontier_loop'([Id|Rest], HF, [f(Id, Decided)|More]) :-
-                  b_setval(ctxsar_frontier, Id),
-                  '$ctxsar_frontier_cycle'(HF, Decided),
-                  '$ctxsar_frontier_loop'(Rest, HF, More))),
+    assertz(M:('$ctxsar_frontier_loop'([Id|Rest], h(Mob, Vic, Now, F0), [f(Id, Decided)|More]) :-
+                  b_setval(ctxsar_frontier, Id),      % for helpers that call frontier/1
+                  '$ctxsar_frontier_cycle'(h(Mob, Vic, Now, Id), Decided),
+                  '$ctxsar_frontier_loop'(Rest, h(Mob, Vic, Now, F0), More))),
     compile_predicates([ M:'$ctxsar_cycle'/1, M:'$ctxsar_frontier_cycle'/2,
                          M:'$ctxsar_frontiers'/2, M:'$ctxsar_frontier_loop'/3 ]).
 
@@ -870,8 +872,10 @@ locate_rule_error(M, Limit, Ids, Line) :-
     !.
 
 raising_rule(M, P, Limit, Line) :-
-    hoisted_goal(H, Hoisted),
+    hoisted_goal(h(Mob, Vic, Now, _), Hoisted),
     catch(M:Hoisted, _, fail),
+    (   nb_current(ctxsar_frontier, F), integer(F) -> true ; F = none ),
+    H = h(Mob, Vic, Now, F),
     clause(M:'$ctxsar_rule'(P, _, Line, _, H), Body),
     catch(call_with_inference_limit(M:Body, Limit, R), _, R = error),
     memberchk(R, [error, inference_limit_exceeded]).
