@@ -7,3 +7,4 @@ ctxsar_library(sim
   PUBLIC_LINKS ctxsar::world ctxsar::core
   PRIVATE_LINKS yaml-cpp)
 target_include_directories(ctxsar_sim PRIVATE ${PROJECT_SOURCE_DIR}/src)
+add_subdirectory(tools)
