@@ -24,6 +24,8 @@
             bounded_call/3,            % :Goal, +InferenceLimit, +Token
             full_cycle/5,              % +Module, +Why, +FrontierIds, -Decisions, -FrontierDecisions
             fast_cycle/4,              % +Module, +FrontierIds, -Decisions, -FrontierDecisions
+            code_cycle/4,              % +Module, +FrontierIds, -Codes, -FrontierCodes
+            code_frontier_cycle/3,     % +Module, +FrontierIds, -FrontierCodes
             fast_frontier_cycle/3,     % +Module, +FrontierIds, -FrontierDecisions
             explain_cycle_error/6,     % +Module, +Error, +Limit, +FrontierIds, -Kind, -Line
             explain_cycle_error/7,     % ... and +Token for the wall-clock watchdog
@@ -153,6 +155,7 @@ new_rule_module(File, M) :-
     set_module(M:class(temporary)),
     add_import_module(M, ctxsar_fn, end),
     dynamic(M:'$ctxsar_rule'/5),
+    dynamic(M:'$ctxsar_code'/3),
     assertz(M:'$ctxsar_file'(File)).
 
 %!  drop_rule_module(+Module) is det.
@@ -255,10 +258,10 @@ compile_items(Items, M, Diags) :-
     maplist(assert_rule(M), Rules),
     %   Static code runs faster than dynamic clauses (no logical-update-view checks).
     (   predicate_property(M:'$ctxsar_rule'(_, _, _, _, _), number_of_clauses(N)), N > 0
-    ->  compile_predicates([M:'$ctxsar_rule'/5])
+    ->  compile_predicates([M:'$ctxsar_rule'/5, M:'$ctxsar_code'/3])
     ;   true                                 % no rules: keep it dynamic, so calls just fail
     ),
-    generate_cycle(M),
+    generate_cycle(M, Helpers),
     helper_diags(M, Helpers, HelperDiags),
     safety_diags(M, Rules, Helpers, SafetyDiags),
     append([Diags0, RuleDiags, HelperDiags, SafetyDiags], Diags).
@@ -454,16 +457,28 @@ assert_rule(M, rule(Line, Cond, Assigns, Vs, Diags)) :-
         hoist(Body, H, Fast),
         assignments(Assigns, As, _),
         forall(member(P = V, As),
-               assertz(M:('$ctxsar_rule'(P, V, Line, Vs, H) :- Fast))),
+               (   assertz(M:('$ctxsar_rule'(P, V, Line, Vs, H) :- Fast)),
+                   decision_code(P, V, Line, Code),
+                   assertz(M:('$ctxsar_code'(P, Code, H) :- Fast))
+               )),
         assertz(M:'$ctxsar_rule_source'(Line, Body))
     ).
 
+%   decision_code(+Param, +Value, +Line, -Code): a decision as one integer, Line * 16 + the
+%   value's index in the parameter's domain (domains have at most 16 values), so that the C++
+%   side reads a whole cycle as a flat term of integers.
+decision_code(P, V, Line, Code) :-
+    parameter(P, _, Domain, _, _),
+    nth0(I, Domain, V), !,
+    Code is Line * 16 + I.
+
 %   hoist(+Body, ?H, -Fast): the functions that every cycle asks with the same arguments are
 %   computed once per cycle, before any rule runs, and handed to each rule in
-%   H = h(Mobility, Victims, Now, Frontier): mobility(robotPos, X) becomes X = Mobility,
+%   H = h(Mobility, Victims, Now, Frontier, FrontierPos): mobility(robotPos, X) becomes X = Mobility,
 %   victims(robotPos, X) becomes X = Victims, now(X) becomes X = Now. They are pure reads of the
 %   snapshot, so the result is the same; Table 3's nine rules then make no foreign call at all.
-%   frontier(X) reads the frontier being asked from H too (none in the per-cycle part).
+%   frontier(X) reads the frontier being asked from H too (none in the per-cycle part), and
+%   frontierPos(X, P) of that frontier reads its position, computed once per frontier.
 hoist(G, _, G) :- var(G), !.
 hoist((A, B), H, (A1, B1)) :- !, hoist(A, H, A1), hoist(B, H, B1).
 hoist((A ; B), H, (A1 ; B1)) :- !, hoist(A, H, A1), hoist(B, H, B1).
@@ -475,14 +490,36 @@ hoist(forall(A, B), H, forall(A1, B1)) :- !, hoist(A, H, A1), hoist(B, H, B1).
 hoist(aggregate_all(S, A, R), H, aggregate_all(S, A1, R)) :- !, hoist(A, H, A1).
 hoist(once(A), H, once(A1)) :- !, hoist(A, H, A1).
 hoist(ignore(A), H, ignore(A1)) :- !, hoist(A, H, A1).
-hoist(mobility(P, X), h(Mob, _, _, _), X = Mob) :- P == robotPos, !.
-hoist(victims(P, X), h(_, Vic, _, _), X = Vic) :- P == robotPos, !.
-hoist(now(X), h(_, _, Now, _), X = Now) :- !.
-hoist(frontier(X), h(_, _, _, F), (integer(F), X = F)) :- !.
+hoist(mobility(P, X), h(Mob, _, _, _, _), X = Mob) :- P == robotPos, !.
+hoist(victims(P, X), h(_, Vic, _, _, _), X = Vic) :- P == robotPos, !.
+hoist(now(X), h(_, _, Now, _, _), X = Now) :- !.
+hoist(frontier(X), h(_, _, _, F, _), (integer(F), X = F)) :- !.
+hoist(frontierPos(X, P), h(_, _, _, F, FPos), ( X == F -> FPos \== none, P = FPos ; frontierPos(X, P) )) :- !.
 hoist(G, _, G).
 
-%   The goal that computes H at the start of a cycle (Frontier is none there).
-hoisted_goal(h(Mob, Vic, Now, none), (mobility(robotPos, Mob), victims(robotPos, Vic), now(Now))).
+%   The goal that computes H at the start of a cycle (no frontier there).
+hoisted_goal(h(Mob, Vic, Now, none, none), (mobility(robotPos, Mob), victims(robotPos, Vic), now(Now))).
+
+%   The loop over frontiers, as generated into the rule module: Name(Ids, H, Out) calls
+%   Body(h(..., Id, Pos), Decided) per frontier; Wrap(Id, Decided, Item) is the item of Out.
+%   b_setval(ctxsar_frontier, Id) only when a helper predicate calls frontier/1 (a rule's own
+%   frontier(F) reads H).
+frontier_loop(M, Name, Body, Global, Wrap) :-
+    Empty =.. [Name, [], _, []],
+    assertz(M:Empty),
+    Head =.. [Name, [Id|Rest], h(Mob, Vic, Now, F0, P0), [Item|More]],
+    Step =.. [Body, h(Mob, Vic, Now, Id, Pos), Decided],
+    Next =.. [Name, Rest, h(Mob, Vic, Now, F0, P0), More],
+    call(Wrap, Id, Decided, Item),
+    (   Global == true
+    ->  Goal = (b_setval(ctxsar_frontier, Id), Locate, Step, Next)
+    ;   Goal = (Locate, Step, Next)
+    ),
+    Locate = ( frontierPos(Id, Pos0) -> Pos = Pos0 ; Pos = none ),   % an id not in the snapshot
+    assertz(M:(Head :- Goal)).
+
+frontier_item(Id, D, f(Id, D)).
+frontier_codes_item(_, D, D).
 
 ground_errors(Diags) :-
     memberchk(d(_, error, _), Diags).
@@ -768,7 +805,11 @@ frontier_each([F|Fs], M, Why, [f(F, D)|Ds]) :-
 %   one call per parameter, module-local, indexed on the parameter: no meta-call, no schema
 %   lookup at run time; the hoisted functions (hoist/3) are computed once, first.
 %   '$ctxsar_frontiers'/2 does the same for the per-frontier parameters of each frontier.
-generate_cycle(M) :-
+generate_cycle(M, Helpers) :-
+    (   member(helper(_, _, B), Helpers), body_goal(B, frontier(_))
+    ->  Global = true
+    ;   Global = false
+    ),
     cycle_params(Ps),
     hoisted_goal(H, Hoisted),
     decide_body(Ps, H, Ds, Decide),
@@ -778,13 +819,30 @@ generate_cycle(M) :-
     hoisted_goal(H2, Hoisted2),
     assertz(M:('$ctxsar_frontier_cycle'(HF, FDs) :- FDecide)),
     assertz(M:('$ctxsar_frontiers'(Ids, Out) :- Hoisted2, '$ctxsar_frontier_loop'(Ids, H2, Out))),
-    assertz(M:'$ctxsar_frontier_loop'([], _, [])),
-    assertz(M:('$ctxsar_frontier_loop'([Id|Rest], h(Mob, Vic, Now, F0), [f(Id, Decided)|More]) :-
-                  b_setval(ctxsar_frontier, Id),      % for helpers that call frontier/1
-                  '$ctxsar_frontier_cycle'(h(Mob, Vic, Now, Id), Decided),
-                  '$ctxsar_frontier_loop'(Rest, h(Mob, Vic, Now, F0), More))),
+    frontier_loop(M, '$ctxsar_frontier_loop', '$ctxsar_frontier_cycle', true, frontier_item),
+    %   The same as codes: '$ctxsar_codes'(r(C1, ..., Cn)) and, per frontier, r(C1, ..., Ck).
+    hoisted_goal(HC, HoistedC),
+    codes_body(Ps, HC, Cs, CodesBody),
+    CodesTerm =.. [r|Cs],
+    assertz(M:('$ctxsar_codes'(CodesTerm) :- HoistedC, CodesBody)),
+    codes_body(Fs, HFC, FCs, FCodesBody),
+    FCodesTerm =.. [r|FCs],
+    assertz(M:('$ctxsar_frontier_codes'(HFC, FCodesTerm) :- FCodesBody)),
+    hoisted_goal(HC2, HoistedC2),
+    assertz(M:('$ctxsar_frontiers_codes'(Ids2, Out2) :- HoistedC2, '$ctxsar_frontier_codes_loop'(Ids2, HC2, Out2))),
+    frontier_loop(M, '$ctxsar_frontier_codes_loop', '$ctxsar_frontier_codes', Global, frontier_codes_item),
     compile_predicates([ M:'$ctxsar_cycle'/1, M:'$ctxsar_frontier_cycle'/2,
-                         M:'$ctxsar_frontiers'/2, M:'$ctxsar_frontier_loop'/3 ]).
+                         M:'$ctxsar_frontiers'/2, M:'$ctxsar_frontier_loop'/3,
+                         M:'$ctxsar_codes'/1, M:'$ctxsar_frontier_codes'/2,
+                         M:'$ctxsar_frontiers_codes'/2, M:'$ctxsar_frontier_codes_loop'/3 ]).
+
+codes_body(Ps, H, Cs, Body) :-
+    maplist(code_goal(H), Ps, Cs, Goals),
+    conj(Goals, Body).
+
+code_goal(H, P, C, ( '$ctxsar_code'(P, C0, H) -> C = C0 ; C = Default )) :-
+    parameter(P, _, Domain, DefaultValue, _),
+    nth0(Default, Domain, DefaultValue), !.
 
 decide_body(Ps, H, Ds, Body) :-
     maplist(decide_goal(H), Ps, Ds, Goals),
@@ -820,10 +878,24 @@ full_cycle(M, Why, Ids, Ds, Fs) :-
     cycle(M, Why, Ds),
     (   Ids == [] -> Fs = [] ; frontier_cycle(M, Why, Ids, Fs) ).
 
+%!  code_cycle(+Module, +FrontierIds, -Codes, -FrontierCodes) is det.
+%   The C++ bridge's cycle: Codes is r(C1, ..., Cn), one decision_code/4 per per-cycle
+%   parameter in schema order; FrontierCodes a list with one r(...) per frontier.
+code_cycle(M, [], Codes, []) :- !,
+    M:'$ctxsar_codes'(Codes).
+code_cycle(M, Ids, Codes, Fs) :-
+    M:'$ctxsar_codes'(Codes),
+    M:'$ctxsar_frontiers_codes'(Ids, Fs),
+    b_setval(ctxsar_frontier, none).
+
+%!  code_frontier_cycle(+Module, +FrontierIds, -FrontierCodes) is det.
+code_frontier_cycle(M, Ids, Fs) :-
+    M:'$ctxsar_frontiers_codes'(Ids, Fs),
+    b_setval(ctxsar_frontier, none).
+
 %!  fast_cycle(+Module, +FrontierIds, -Decisions, -FrontierDecisions) is det.
-%   The C++ bridge's cycle: as full_cycle/5, with the raw binding lists (Name=Value pairs)
-%   left in Decisions for the caller to print when asked, so that nothing is formatted on
-%   the hot path.
+%   The C++ bridge's cycle when bindings are asked for (--why): as full_cycle/5, with the raw
+%   binding lists (Name=Value pairs) left in Decisions for the caller to print.
 fast_cycle(M, [], Ds, []) :- !,
     M:'$ctxsar_cycle'(Ds).
 fast_cycle(M, Ids, Ds, Fs) :-
@@ -872,10 +944,13 @@ locate_rule_error(M, Limit, Ids, Line) :-
     !.
 
 raising_rule(M, P, Limit, Line) :-
-    hoisted_goal(h(Mob, Vic, Now, _), Hoisted),
+    hoisted_goal(h(Mob, Vic, Now, _, _), Hoisted),
     catch(M:Hoisted, _, fail),
-    (   nb_current(ctxsar_frontier, F), integer(F) -> true ; F = none ),
-    H = h(Mob, Vic, Now, F),
+    (   nb_current(ctxsar_frontier, F), integer(F), catch(M:frontierPos(F, FPos), _, fail)
+    ->  true
+    ;   F = none, FPos = none
+    ),
+    H = h(Mob, Vic, Now, F, FPos),
     clause(M:'$ctxsar_rule'(P, _, Line, _, H), Body),
     catch(call_with_inference_limit(M:Body, Limit, R), _, R = error),
     memberchk(R, [error, inference_limit_exceeded]).

@@ -140,7 +140,7 @@ struct Reasoner::Impl {
   std::vector<std::vector<atom_t>> value_atoms;  // per parameter, its domain's atoms in order
   atom_t atom_true = 0, atom_false = 0, atom_error = 0, atom_warning = 0;
   atom_t atom_inferences = 0, atom_time = 0;
-  functor_t f_fast_cycle = 0, f_fast_frontier_cycle = 0, f_colon = 0;
+  functor_t f_fast_cycle = 0, f_fast_frontier_cycle = 0, f_code_cycle = 0, f_code_frontier_cycle = 0, f_colon = 0;
   atom_t atom_ctxsar_rules = 0;
   predicate_t p_bounded = nullptr, p_load = nullptr, p_drop = nullptr, p_explain = nullptr;
 
@@ -171,6 +171,10 @@ struct Reasoner::Impl {
     atom_ctxsar_rules = PL_new_atom("ctxsar_rules");
     f_fast_cycle = PL_new_functor(PL_new_atom("fast_cycle"), 4);
     f_fast_frontier_cycle = PL_new_functor(PL_new_atom("fast_frontier_cycle"), 3);
+    f_code_cycle = PL_new_functor(PL_new_atom("code_cycle"), 4);
+    f_code_frontier_cycle = PL_new_functor(PL_new_atom("code_frontier_cycle"), 3);
+    for (const auto& p : schema->params())
+      if (p.domain.size() > 16) throw LogicError("schema: parameter " + p.name + " has more than 16 values");
     f_colon = PL_new_functor(PL_new_atom(":"), 2);
     p_bounded = PL_predicate("bounded_call", 3, "ctxsar_rules");
     p_load = PL_predicate("load_rule_file", 3, "ctxsar_rules");
@@ -239,6 +243,23 @@ struct Reasoner::Impl {
     PL_unregister_atom(module);
   }
 
+  // Reads r(C1, ..., Cn), one decision code (line * 16 + value index) per parameter of `params`.
+  bool readCodes(term_t r, const std::vector<int>& params, std::vector<Decision>& out) const {
+    term_t arg = PL_new_term_ref();
+    out.reserve(params.size());
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      std::int64_t code = 0;
+      if (!PL_get_arg(i + 1, r, arg) || !PL_get_int64(arg, &code) || code < 0) return false;
+      Decision d;
+      d.param = params[i];
+      d.value = static_cast<int>(code & 15);
+      d.line = static_cast<int>(code >> 4);
+      if (d.value >= static_cast<int>(value_atoms[static_cast<std::size_t>(d.param)].size())) return false;
+      out.push_back(std::move(d));
+    }
+    return true;
+  }
+
   // Reads a list of d(Param, Value, Line, Bindings), in the order of `params` (schema order,
   // as the generated cycle builds it), into decisions; false on a malformed term. Bindings
   // (a list of Name=Value) are printed only when asked for.
@@ -290,8 +311,10 @@ struct Reasoner::Impl {
     }
     term_t a = PL_new_term_refs(3);  // bounded_call(ctxsar_rules:Goal, Limit, Token)
     term_t inner = PL_new_term_ref(), mod = PL_new_term_ref();
-    if (opts.params) PL_cons_functor_v(inner, f_fast_cycle, c);
-    else PL_cons_functor(inner, f_fast_frontier_cycle, c, c + 1, c + 3);
+    // Without --why the cycle answers one integer per decision (line * 16 + value index): a
+    // handful of C-API calls to read it back. With --why, terms with the bindings.
+    if (opts.params) PL_cons_functor_v(inner, opts.why ? f_fast_cycle : f_code_cycle, c);
+    else PL_cons_functor(inner, opts.why ? f_fast_frontier_cycle : f_code_frontier_cycle, c, c + 1, c + 3);
     PL_put_atom(mod, atom_ctxsar_rules);
     PL_cons_functor(a, f_colon, mod, inner);
     PL_put_uint64(a + 1, options.inference_limit);
@@ -304,7 +327,20 @@ struct Reasoner::Impl {
     std::string error;
     CycleError::Kind kind = CycleError::Kind::RuleException;
     int line = 0;
-    if (rc) {
+    if (rc && !opts.why) {
+      if (opts.params && !readCodes(c + 2, schema->cycleParams(), out.params))
+        error = "the rule library returned malformed decisions";
+      term_t list = PL_copy_term_ref(c + 3), head = PL_new_term_ref();
+      out.frontiers.reserve(snapshot.frontiers.size());
+      auto id = snapshot.frontiers.begin();
+      while (error.empty() && id != snapshot.frontiers.end() && PL_get_list(list, head, list)) {
+        FrontierDecisions f;
+        f.frontier_id = (id++)->id;
+        if (!readCodes(head, schema->frontierParams(), f.decisions))
+          error = "the rule library returned malformed frontier decisions";
+        out.frontiers.push_back(std::move(f));
+      }
+    } else if (rc) {
       if (opts.params && !readDecisions(c + 2, schema->cycleParams(), opts.why, out.params))
         error = "the rule library returned malformed decisions";
       term_t list = PL_copy_term_ref(c + 3), head = PL_new_term_ref(), arg = PL_new_term_ref();
