@@ -826,7 +826,9 @@ generate_cycle(M, Helpers) :-
     CodesTerm =.. [r|Cs],
     assertz(M:('$ctxsar_codes'(CodesTerm) :- HoistedC, CodesBody)),
     codes_body(Fs, HFC, FCs, FCodesBody),
-    FCodesTerm =.. [r|FCs],
+    (   FCs = [Single] -> FCodesTerm = Single      % one per-frontier parameter: a bare integer
+    ;   FCodesTerm =.. [r|FCs]
+    ),
     assertz(M:('$ctxsar_frontier_codes'(HFC, FCodesTerm) :- FCodesBody)),
     hoisted_goal(HC2, HoistedC2),
     assertz(M:('$ctxsar_frontiers_codes'(Ids2, Out2) :- HoistedC2, '$ctxsar_frontier_codes_loop'(Ids2, HC2, Out2))),
@@ -880,7 +882,8 @@ full_cycle(M, Why, Ids, Ds, Fs) :-
 
 %!  code_cycle(+Module, +FrontierIds, -Codes, -FrontierCodes) is det.
 %   The C++ bridge's cycle: Codes is r(C1, ..., Cn), one decision_code/4 per per-cycle
-%   parameter in schema order; FrontierCodes a list with one r(...) per frontier.
+%   parameter in schema order; FrontierCodes a list with one r(...) per frontier, or one
+%   integer per frontier when there is a single per-frontier parameter.
 code_cycle(M, [], Codes, []) :- !,
     M:'$ctxsar_codes'(Codes).
 code_cycle(M, Ids, Codes, Fs) :-

@@ -244,12 +244,13 @@ struct Reasoner::Impl {
   }
 
   // Reads r(C1, ..., Cn), one decision code (line * 16 + value index) per parameter of `params`.
-  bool readCodes(term_t r, const std::vector<int>& params, std::vector<Decision>& out) const {
-    term_t arg = PL_new_term_ref();
+  // With `bare`, r is the single parameter's code itself.
+  bool readCodes(term_t r, const std::vector<int>& params, std::vector<Decision>& out, bool bare = false) const {
+    term_t arg = bare ? r : PL_new_term_ref();
     out.reserve(params.size());
     for (std::size_t i = 0; i < params.size(); ++i) {
       std::int64_t code = 0;
-      if (!PL_get_arg(i + 1, r, arg) || !PL_get_int64(arg, &code) || code < 0) return false;
+      if ((!bare && !PL_get_arg(i + 1, r, arg)) || !PL_get_int64(arg, &code) || code < 0) return false;
       Decision d;
       d.param = params[i];
       d.value = static_cast<int>(code & 15);
@@ -336,7 +337,7 @@ struct Reasoner::Impl {
       while (error.empty() && id != snapshot.frontiers.end() && PL_get_list(list, head, list)) {
         FrontierDecisions f;
         f.frontier_id = (id++)->id;
-        if (!readCodes(head, schema->frontierParams(), f.decisions))
+        if (!readCodes(head, schema->frontierParams(), f.decisions, schema->frontierParams().size() == 1))
           error = "the rule library returned malformed frontier decisions";
         out.frontiers.push_back(std::move(f));
       }
