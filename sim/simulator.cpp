@@ -1,0 +1,645 @@
+#include <algorithm>
+#include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/sim/simulator.hpp>
+#include <limits>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+
+namespace ctxsar::sim {
+
+namespace {
+
+constexpr std::uint8_t kFree = 0, kWall = 1, kOutside = 2;
+
+void require(bool ok, const char* field, double value, const char* expected) {
+  if (!ok)
+    throw LogicError(std::string("SimOptions.") + field + " = " + std::to_string(value) +
+                     ": expected " + expected);
+}
+void positive(double v, const char* field) {
+  require(std::isfinite(v) && v > 0.0, field, v, "finite and > 0");
+}
+void nonNegative(double v, const char* field) {
+  require(std::isfinite(v) && v >= 0.0, field, v, "finite and >= 0");
+}
+void fraction(double v, const char* field) {
+  require(std::isfinite(v) && v >= 0.0 && v <= 1.0, field, v, "in [0, 1]");
+}
+
+double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+enum class RayKind { kMiss, kWallHit, kGroundHit };
+struct RayHit {
+  RayKind kind = RayKind::kMiss;
+  double t_m = 0.0;   ///< horizontal distance
+  long cell = -1;     ///< the cell hit
+};
+
+}  // namespace
+
+void SimOptions::validate() const {
+  require(std::isfinite(dt_s) && dt_s >= 0.01 && dt_s <= 0.2, "dt_s", dt_s, "in [0.01, 0.2] s");
+  positive(robot_radius_m, "robot_radius_m");
+  positive(max_speed_mps, "max_speed_mps");
+  positive(max_omega_radps, "max_omega_radps");
+  fraction(slip_max_fraction, "slip_max_fraction");
+  nonNegative(odom_trans_noise_fraction, "odom_trans_noise_fraction");
+  nonNegative(odom_rot_noise_fraction, "odom_rot_noise_fraction");
+  nonNegative(odom_rot_noise_rad_per_sqrt_m, "odom_rot_noise_rad_per_sqrt_m");
+  require(std::isfinite(odom_yaw_bias_rad_per_m), "odom_yaw_bias_rad_per_m",
+          odom_yaw_bias_rad_per_m, "finite");
+  require(laser_beams >= 2 && laser_beams <= 4096, "laser_beams", laser_beams, "in [2, 4096]");
+  require(std::isfinite(laser_fov_rad) && laser_fov_rad > 0.0 && laser_fov_rad <= 2.0 * M_PI,
+          "laser_fov_rad", laser_fov_rad, "in (0, 2 pi]");
+  positive(laser_range_m, "laser_range_m");
+  require(std::isfinite(laser_min_range_m) && laser_min_range_m >= 0.0 &&
+              laser_min_range_m < laser_range_m,
+          "laser_min_range_m", laser_min_range_m, ">= 0 and < laser_range_m");
+  positive(laser_height_m, "laser_height_m");
+  nonNegative(laser_noise_std_m, "laser_noise_std_m");
+  nonNegative(laser_rough_noise_std_m, "laser_rough_noise_std_m");
+  nonNegative(tilt_rough_std_rad, "tilt_rough_std_rad");
+  fraction(tilt_speed_floor, "tilt_speed_floor");
+  require(tilted_beams >= 1 && tilted_beams <= 4096, "tilted_beams", tilted_beams,
+          "in [1, 4096]");
+  require(std::isfinite(tilted_fov_rad) && tilted_fov_rad >= 0.0 && tilted_fov_rad < M_PI,
+          "tilted_fov_rad", tilted_fov_rad, "in [0, pi)");
+  positive(tilted_range_m, "tilted_range_m");
+  positive(tilted_height_m, "tilted_height_m");
+  require(std::isfinite(tilted_pitch_rad) && tilted_pitch_rad > 0.0 && tilted_pitch_rad < M_PI / 2,
+          "tilted_pitch_rad", tilted_pitch_rad, "in (0, pi/2)");
+  nonNegative(tilted_noise_std_m, "tilted_noise_std_m");
+  nonNegative(rubble_height_std_m, "rubble_height_std_m");
+  positive(hole_depth_m, "hole_depth_m");
+  positive(victim_period_s, "victim_period_s");
+  positive(victim_range_m, "victim_range_m");
+  require(std::isfinite(victim_fov_rad) && victim_fov_rad > 0.0 && victim_fov_rad <= 2.0 * M_PI,
+          "victim_fov_rad", victim_fov_rad, "in (0, 2 pi]");
+  fraction(victim_detect_max_prob, "victim_detect_max_prob");
+  nonNegative(victim_pos_noise_std_m, "victim_pos_noise_std_m");
+  nonNegative(victim_z_noise_std_m, "victim_z_noise_std_m");
+  nonNegative(false_positive_base_per_run, "false_positive_base_per_run");
+  nonNegative(false_positive_clutter_per_run, "false_positive_clutter_per_run");
+  require(clutter_samples >= 1 && clutter_samples <= 1024, "clutter_samples", clutter_samples,
+          "in [1, 1024]");
+  nonNegative(false_positive_max_z_m, "false_positive_max_z_m");
+  positive(photo_max_range_m, "photo_max_range_m");
+  require(std::isfinite(viewpoint_separation_rad) && viewpoint_separation_rad > 0.0 &&
+              viewpoint_separation_rad <= M_PI,
+          "viewpoint_separation_rad", viewpoint_separation_rad, "in (0, pi]");
+  nonNegative(battery_idle_per_s, "battery_idle_per_s");
+  nonNegative(battery_per_m, "battery_per_m");
+  nonNegative(battery_rough_factor, "battery_rough_factor");
+  nonNegative(stall_rate_per_s, "stall_rate_per_s");
+  positive(stall_ref_speed_mps, "stall_ref_speed_mps");
+  positive(stall_speed_exponent, "stall_speed_exponent");
+  nonNegative(stall_slope_weight, "stall_slope_weight");
+  require(std::isfinite(big_ramp_slope_rad) && big_ramp_slope_rad > 0.0 &&
+              big_ramp_slope_rad < M_PI / 2,
+          "big_ramp_slope_rad", big_ramp_slope_rad, "in (0, pi/2)");
+  nonNegative(big_ramp_max_speed_mps, "big_ramp_max_speed_mps");
+  nonNegative(escape_rate_per_s, "escape_rate_per_s");
+  positive(escape_speed_scale_mps, "escape_speed_scale_mps");
+  fraction(escape_variety_floor, "escape_variety_floor");
+  positive(escape_variety_tau_s, "escape_variety_tau_s");
+  positive(escape_dv_ref_mps, "escape_dv_ref_mps");
+  positive(escape_domega_ref_radps, "escape_domega_ref_radps");
+  nonNegative(escape_min_v_mps, "escape_min_v_mps");
+  nonNegative(escape_min_omega_radps, "escape_min_omega_radps");
+  positive(stall_unsolvable_after_s, "stall_unsolvable_after_s");
+}
+
+struct Simulator::Impl {
+  SimOptions o;
+  PhotoModel photo;
+  world::GridGeometry g;
+  std::vector<std::uint8_t> block;  // kFree / kWall / kOutside
+  std::vector<float> ground_m;      // hole cells lowered by hole_depth_m
+  std::vector<float> rough;         // [0, 1]
+  std::vector<std::uint8_t> hole;
+  std::vector<Victim> victims;
+  std::vector<CommStation> stations;
+  std::vector<BlockEvent> events;
+  std::size_t next_event = 0;
+
+  std::mt19937_64 rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform{0.0, 1.0};
+
+  double t_s = 0.0;
+  robot::Pose2D pose, odom;
+  double distance_m = 0.0;
+  double battery = 1.0;
+  bool stalled = false;
+  std::vector<StallInterval> stalls;
+  double variety = 0.0;
+  SimCommand prev{};
+  Fate fate = Fate::kAlive;
+  std::optional<double> ttl;
+  double pitch_rad = 0.0, roll_rad = 0.0;
+  double next_victim_s = 0.0;
+  int next_fp_id = 0;
+  std::map<int, Point3d> false_positives;  // id -> where the phantom is
+  std::set<int> reported_victims;
+  std::map<int, std::vector<double>> viewpoints;  // target id -> bearings (target to robot)
+  StepOutput out;
+
+  Impl(const World& w, SimOptions opt, std::uint64_t seed)
+      : o((opt.validate(), opt)), photo(opt.photo), g(w.geometry()), rng(seed) {
+    const std::size_t n = static_cast<std::size_t>(g.width) * g.height;
+    block.assign(n, kFree);
+    ground_m.assign(n, 0.0f);
+    rough.assign(n, 0.0f);
+    hole.assign(n, 0);
+    const auto& terr = w.terrain();
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto v = w.walls().data[i];
+      block[i] = v == 100 ? kWall : (v < 0 ? kOutside : kFree);
+      if (terr.height) ground_m[i] = static_cast<float>(terr.height->data[i] * terr.height_scale_m);
+      if (terr.roughness) rough[i] = static_cast<float>(terr.roughness->data[i] / 255.0);
+      if (terr.holes && terr.holes->data[i] < Terrain::kHoleBelow) {
+        hole[i] = 1;
+        ground_m[i] -= static_cast<float>(o.hole_depth_m);
+      }
+    }
+    victims = w.victims();
+    stations = w.commStations();
+    events = w.events();
+    pose = {w.start().x_m, w.start().y_m, wrap(w.start().yaw_rad)};
+    odom = pose;
+    next_fp_id = static_cast<int>(victims.size());
+  }
+
+  long cellIndex(double x, double y) const {
+    const double fx = std::floor((x - g.origin_x_m) / g.resolution_m);
+    const double fy = std::floor((y - g.origin_y_m) / g.resolution_m);
+    if (!(fx >= 0 && fy >= 0 && fx < g.width && fy < g.height)) return -1;
+    return static_cast<long>(fy) * g.width + static_cast<long>(fx);
+  }
+  double groundAt(double x, double y) const {
+    const long i = cellIndex(x, y);
+    return i < 0 ? 0.0 : (hole[i] ? ground_m[i] + o.hole_depth_m : ground_m[i]);
+  }
+  double roughAt(double x, double y) const {
+    const long i = cellIndex(x, y);
+    return i < 0 ? 0.0 : rough[i];
+  }
+  bool floorAt(double x, double y) const {
+    const long i = cellIndex(x, y);
+    return i >= 0 && block[i] == kFree;
+  }
+  bool holeAt(double x, double y) const {
+    const long i = cellIndex(x, y);
+    return i >= 0 && hole[i];
+  }
+
+  /// Number of wall or outside cells the footprint at (x, y) overlaps.
+  int overlap(double x, double y) const {
+    const double r = o.robot_radius_m, res = g.resolution_m;
+    const int ix0 = static_cast<int>(std::floor((x - r - g.origin_x_m) / res));
+    const int ix1 = static_cast<int>(std::floor((x + r - g.origin_x_m) / res));
+    const int iy0 = static_cast<int>(std::floor((y - r - g.origin_y_m) / res));
+    const int iy1 = static_cast<int>(std::floor((y + r - g.origin_y_m) / res));
+    int n = 0;
+    for (int iy = iy0; iy <= iy1; ++iy) {
+      for (int ix = ix0; ix <= ix1; ++ix) {
+        const bool inside = ix >= 0 && iy >= 0 && ix < g.width && iy < g.height;
+        if (inside && block[static_cast<std::size_t>(iy) * g.width + ix] == kFree) continue;
+        const double cx0 = g.origin_x_m + ix * res, cy0 = g.origin_y_m + iy * res;
+        const double dx = std::max({cx0 - x, 0.0, x - (cx0 + res)});
+        const double dy = std::max({cy0 - y, 0.0, y - (cy0 + res)});
+        if (dx * dx + dy * dy < r * r) ++n;
+      }
+    }
+    return n;
+  }
+
+  /// Casts a ray from (x0, y0, z0) at heading psi with elevation slope tan_e (dz per horizontal
+  /// metre) through the cells (Amanatides-Woo DDA) up to horizontal distance max_m. A wall cell
+  /// stops it; an outside cell ends it without a return; the ground stops it where the beam
+  /// goes below the cell's height (a step face at the cell's entry, or inside the cell).
+  RayHit cast(double x0, double y0, double z0, double psi, double tan_e, double max_m,
+              bool use_ground) const {
+    const double res = g.resolution_m;
+    const double dx = std::cos(psi), dy = std::sin(psi);
+    const double gx = (x0 - g.origin_x_m) / res, gy = (y0 - g.origin_y_m) / res;
+    int ix = static_cast<int>(std::floor(gx)), iy = static_cast<int>(std::floor(gy));
+    const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    const double tdx = std::fabs(dx) < 1e-12 ? kInf : res / std::fabs(dx);
+    const double tdy = std::fabs(dy) < 1e-12 ? kInf : res / std::fabs(dy);
+    double tmx = std::fabs(dx) < 1e-12 ? kInf : (dx > 0 ? (ix + 1 - gx) : (gx - ix)) * tdx;
+    double tmy = std::fabs(dy) < 1e-12 ? kInf : (dy > 0 ? (iy + 1 - gy) : (gy - iy)) * tdy;
+    double t_in = 0.0;
+    while (true) {
+      if (ix < 0 || iy < 0 || ix >= g.width || iy >= g.height) return {};
+      const long idx = static_cast<long>(iy) * g.width + ix;
+      if (block[idx] == kOutside) return {};
+      if (block[idx] == kWall) return {RayKind::kWallHit, t_in, idx};
+      const double t_out = std::min({tmx, tmy, max_m});
+      if (use_ground) {
+        const double h = ground_m[idx];
+        const double z_in = z0 + t_in * tan_e;
+        if (z_in <= h) return {RayKind::kGroundHit, t_in, idx};
+        const double z_out = z0 + t_out * tan_e;
+        if (z_out <= h) return {RayKind::kGroundHit, t_in + (z_in - h) / (-tan_e), idx};
+      }
+      if (t_out >= max_m) return {};
+      t_in = t_out;
+      if (tmx < tmy) {
+        tmx += tdx;
+        ix += sx;
+      } else {
+        tmy += tdy;
+        iy += sy;
+      }
+    }
+  }
+
+  bool lineOfSight(double x0, double y0, double x1, double y1) const {
+    const double d = std::hypot(x1 - x0, y1 - y0);
+    if (d < 1e-9) return true;
+    return cast(x0, y0, 0.0, std::atan2(y1 - y0, x1 - x0), 0.0, d, false).kind == RayKind::kMiss;
+  }
+
+  void applyEvents() {
+    while (next_event < events.size() && events[next_event].at_s <= t_s + 1e-9) {
+      const auto& e = events[next_event++];
+      const double half = std::max(e.width_m / 2.0, 0.71 * g.resolution_m);
+      const double minx = std::min(e.x0_m, e.x1_m) - half, maxx = std::max(e.x0_m, e.x1_m) + half;
+      const double miny = std::min(e.y0_m, e.y1_m) - half, maxy = std::max(e.y0_m, e.y1_m) + half;
+      const double res = g.resolution_m;
+      const double sx = e.x1_m - e.x0_m, sy = e.y1_m - e.y0_m, len2 = sx * sx + sy * sy;
+      const int ix0 = std::max(0, static_cast<int>(std::floor((minx - g.origin_x_m) / res)));
+      const int ix1 = std::min(g.width - 1, static_cast<int>(std::floor((maxx - g.origin_x_m) / res)));
+      const int iy0 = std::max(0, static_cast<int>(std::floor((miny - g.origin_y_m) / res)));
+      const int iy1 = std::min(g.height - 1, static_cast<int>(std::floor((maxy - g.origin_y_m) / res)));
+      for (int iy = iy0; iy <= iy1; ++iy) {
+        for (int ix = ix0; ix <= ix1; ++ix) {
+          const double cx = g.origin_x_m + (ix + 0.5) * res, cy = g.origin_y_m + (iy + 0.5) * res;
+          double u = len2 > 0 ? ((cx - e.x0_m) * sx + (cy - e.y0_m) * sy) / len2 : 0.0;
+          u = std::clamp(u, 0.0, 1.0);
+          const double d = std::hypot(cx - (e.x0_m + u * sx), cy - (e.y0_m + u * sy));
+          auto& b = block[static_cast<std::size_t>(iy) * g.width + ix];
+          if (d <= half && b == kFree) b = kWall;
+        }
+      }
+    }
+  }
+
+  /// Terrain slope under the footprint along (pitch, nose up positive) and across (roll, left
+  /// side up positive) the heading; 0 where a sample is not floor.
+  void terrainTilt(double& pitch, double& roll) const {
+    const double r = o.robot_radius_m, c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+    auto slope = [&](double ux, double uy) {
+      const double fx = pose.x_m + r * ux, fy = pose.y_m + r * uy;
+      const double bx = pose.x_m - r * ux, by = pose.y_m - r * uy;
+      if (!floorAt(fx, fy) || !floorAt(bx, by)) return 0.0;
+      return std::atan2(groundAt(fx, fy) - groundAt(bx, by), 2.0 * r);
+    };
+    pitch = slope(c, s);
+    roll = slope(-s, c);
+  }
+
+  void endMission(Fate f, double at_s) {
+    fate = f;
+    ttl = at_s;
+    if (stalled && !stalls.empty() && !stalls.back().end_s) stalls.back().end_s = t_s;
+    stalled = false;
+  }
+
+  void integrateOdometry(double ds_wheel, double dth_wheel) {
+    const double ds = ds_wheel * (1.0 + o.odom_trans_noise_fraction * normal(rng));
+    const double dth = dth_wheel * (1.0 + o.odom_rot_noise_fraction * normal(rng)) +
+                       o.odom_rot_noise_rad_per_sqrt_m * std::sqrt(std::fabs(ds_wheel)) *
+                           normal(rng) +
+                       o.odom_yaw_bias_rad_per_m * std::fabs(ds_wheel);
+    const double mid = odom.yaw_rad + dth / 2.0;
+    odom.x_m += ds * std::cos(mid);
+    odom.y_m += ds * std::sin(mid);
+    odom.yaw_rad = wrap(odom.yaw_rad + dth);
+  }
+
+  void move(double v, double w) {
+    const double dt = o.dt_s;
+    const double ds_cmd = v * dt, dth_cmd = w * dt;
+    const double r_here = roughAt(pose.x_m, pose.y_m);
+    if (stalled) {
+      // Wheels spin in place: odometry believes it moves, the robot does not.
+      integrateOdometry(ds_cmd, dth_cmd);
+      tryEscape(v, w);
+      return;
+    }
+    const double slip = o.slip_max_fraction * r_here * uniform(rng);
+    const double slip_rot = o.slip_max_fraction * r_here * uniform(rng);
+    const double ds = ds_cmd * (1.0 - slip), dth = dth_cmd * (1.0 - slip_rot);
+    const double mid = pose.yaw_rad + dth / 2.0;
+    const int n_sub = std::max(1, static_cast<int>(std::ceil(std::fabs(ds) / (0.5 * g.resolution_m))));
+    int cur = overlap(pose.x_m, pose.y_m);
+    int done = 0;
+    double x = pose.x_m, y = pose.y_m;
+    for (int k = 1; k <= n_sub; ++k) {
+      const double nx = pose.x_m + ds * k / n_sub * std::cos(mid);
+      const double ny = pose.y_m + ds * k / n_sub * std::sin(mid);
+      const int n = overlap(nx, ny);
+      if (n > 0 && n > cur) {
+        out.collided = true;
+        break;
+      }
+      cur = n;
+      x = nx;
+      y = ny;
+      done = k;
+      if (holeAt(x, y)) break;
+    }
+    const double moved = std::fabs(ds) * done / n_sub;
+    distance_m += moved;
+    pose.x_m = x;
+    pose.y_m = y;
+    pose.yaw_rad = wrap(pose.yaw_rad + dth);
+    // Against a wall the wheels stop: odometry counts only the free part.
+    integrateOdometry(ds_cmd * done / n_sub, dth_cmd);
+
+    const double t_end = t_s + dt;
+    if (holeAt(pose.x_m, pose.y_m)) {
+      endMission(Fate::kFellInHole, t_end);
+      return;
+    }
+    double tp = 0.0, tr = 0.0;
+    terrainTilt(tp, tr);
+    const double slope = std::max(std::fabs(tp), std::fabs(tr));
+    if (slope >= o.big_ramp_slope_rad && std::fabs(v) > o.big_ramp_max_speed_mps) {
+      endMission(Fate::kRolledOver, t_end);
+      return;
+    }
+    const double r_new = roughAt(pose.x_m, pose.y_m);
+    const double hardness = r_new + o.stall_slope_weight * std::min(1.0, slope / o.big_ramp_slope_rad);
+    const double rate = o.stall_rate_per_s * hardness *
+                        std::pow(std::fabs(v) / o.stall_ref_speed_mps, o.stall_speed_exponent);
+    if (rate > 0.0 && uniform(rng) < 1.0 - std::exp(-rate * dt)) {
+      stalled = true;
+      stalls.push_back({t_end, std::nullopt});
+    }
+  }
+
+  void tryEscape(double v, double w) {
+    if (std::fabs(v) < o.escape_min_v_mps && std::fabs(w) < o.escape_min_omega_radps) return;
+    const double speed = std::exp(-std::fabs(v) / o.escape_speed_scale_mps);
+    const double rate = o.escape_rate_per_s * speed *
+                        (o.escape_variety_floor + (1.0 - o.escape_variety_floor) * variety);
+    if (uniform(rng) < 1.0 - std::exp(-rate * o.dt_s)) {
+      stalled = false;
+      stalls.back().end_s = t_s + o.dt_s;
+    }
+  }
+
+  void scanHorizontal(double speed_frac, double r_here) {
+    auto& s = out.scan;
+    s.angle_min_rad = -o.laser_fov_rad / 2.0;
+    s.angle_increment_rad = o.laser_fov_rad / (o.laser_beams - 1);
+    s.range_min_m = o.laser_min_range_m;
+    s.range_max_m = o.laser_range_m;
+    s.sensor_in_robot = {};
+    s.ranges_m.assign(o.laser_beams, std::numeric_limits<float>::infinity());
+    const double z0 = groundAt(pose.x_m, pose.y_m) + o.laser_height_m;
+    const double sigma = o.laser_noise_std_m + o.laser_rough_noise_std_m * r_here * speed_frac;
+    for (int i = 0; i < o.laser_beams; ++i) {
+      const double phi = s.angleOf(i);
+      const double e = pitch_rad * std::cos(phi) + roll_rad * std::sin(phi);
+      const double tan_e = std::tan(e);
+      const RayHit h = cast(pose.x_m, pose.y_m, z0, pose.yaw_rad + phi, tan_e,
+                            o.laser_range_m * std::cos(e), true);
+      if (h.kind == RayKind::kMiss) continue;
+      const double range = h.t_m / std::cos(e) + sigma * normal(rng);
+      if (range < o.laser_range_m) s.ranges_m[i] = static_cast<float>(std::max(0.0, range));
+    }
+  }
+
+  void scanTilted() {
+    auto& tw = out.tilted;
+    tw.hits.clear();
+    tw.no_returns.clear();
+    const double z0 = groundAt(pose.x_m, pose.y_m) + o.tilted_height_m;
+    tw.sensor_origin = {pose.x_m, pose.y_m, z0};
+    const double ca = std::cos(o.tilted_pitch_rad), sa = std::sin(o.tilted_pitch_rad);
+    for (int i = 0; i < o.tilted_beams; ++i) {
+      const double phi = o.tilted_beams == 1 ? 0.0
+                                             : -o.tilted_fov_rad / 2.0 +
+                                                   i * o.tilted_fov_rad / (o.tilted_beams - 1);
+      const double dx = ca * std::cos(phi), dy = std::sin(phi), dz = -sa * std::cos(phi);
+      const double psi_r = std::atan2(dy, dx);
+      const double e = std::atan2(dz, std::hypot(dx, dy)) + pitch_rad * std::cos(psi_r) +
+                       roll_rad * std::sin(psi_r);
+      const double tan_e = std::tan(e), psi = pose.yaw_rad + psi_r;
+      const double hmax = o.tilted_range_m * std::cos(e);
+      const RayHit h = cast(pose.x_m, pose.y_m, z0, psi, tan_e, hmax, true);
+      if (h.kind == RayKind::kMiss) {
+        tw.no_returns.push_back(
+            {pose.x_m + hmax * std::cos(psi), pose.y_m + hmax * std::sin(psi), z0 + hmax * tan_e});
+        continue;
+      }
+      const double t = std::max(0.0, h.t_m + o.tilted_noise_std_m * std::cos(e) * normal(rng));
+      Point3d p{pose.x_m + t * std::cos(psi), pose.y_m + t * std::sin(psi), z0 + t * tan_e};
+      if (h.kind == RayKind::kGroundHit) p.z_m += o.rubble_height_std_m * rough[h.cell] * normal(rng);
+      tw.hits.push_back(p);
+    }
+  }
+
+  void victimSensor() {
+    out.victim_sensor_ran = true;
+    out.detections.clear();
+    const double range = o.victim_range_m, half_fov = o.victim_fov_rad / 2.0;
+    for (const auto& v : victims) {
+      const double dx = v.x_m - pose.x_m, dy = v.y_m - pose.y_m, d = std::hypot(dx, dy);
+      if (d > range) continue;
+      if (std::fabs(wrap(std::atan2(dy, dx) - pose.yaw_rad)) > half_fov && d > 1e-9) continue;
+      if (!lineOfSight(pose.x_m, pose.y_m, v.x_m, v.y_m)) continue;
+      const double q = d / range;
+      const double p = o.victim_detect_max_prob * (1.0 - std::clamp(v.occlusion, 0.0, 1.0)) *
+                       (1.0 - q * q);
+      if (uniform(rng) >= p) continue;
+      const double sigma = o.victim_pos_noise_std_m * (1.0 + q);
+      out.detections.push_back({v.id, v.x_m + sigma * normal(rng), v.y_m + sigma * normal(rng),
+                                std::max(0.0, v.z_m + o.victim_z_noise_std_m * normal(rng))});
+      reported_victims.insert(v.id);
+    }
+    // Clutter: mean roughness of visible floor points sampled in the field of view.
+    std::vector<std::pair<double, double>> pts;
+    std::vector<double> weights;
+    double sum = 0.0;
+    for (int k = 0; k < o.clutter_samples; ++k) {
+      const double rr = range * std::sqrt(uniform(rng));
+      const double a = pose.yaw_rad + (2.0 * uniform(rng) - 1.0) * half_fov;
+      const double x = pose.x_m + rr * std::cos(a), y = pose.y_m + rr * std::sin(a);
+      if (!floorAt(x, y) || !lineOfSight(pose.x_m, pose.y_m, x, y)) continue;
+      pts.emplace_back(x, y);
+      weights.push_back(roughAt(x, y));
+      sum += weights.back();
+    }
+    const double clutter = pts.empty() ? 0.0 : sum / pts.size();
+    const double lambda =
+        o.false_positive_base_per_run + o.false_positive_clutter_per_run * clutter;
+    const int n_fp = std::poisson_distribution<int>(lambda)(rng);
+    for (int k = 0; k < n_fp && !pts.empty(); ++k) {
+      std::size_t pick = 0;
+      if (sum > 0.0) {
+        double u = uniform(rng) * sum;
+        while (pick + 1 < pts.size() && u >= weights[pick]) u -= weights[pick++];
+      } else {
+        pick = std::min(pts.size() - 1, static_cast<std::size_t>(uniform(rng) * pts.size()));
+      }
+      const Point3d phantom{pts[pick].first, pts[pick].second,
+                            o.false_positive_max_z_m * uniform(rng)};
+      const int id = next_fp_id++;
+      false_positives[id] = phantom;
+      out.detections.push_back({id, phantom.x_m + o.victim_pos_noise_std_m * normal(rng),
+                                phantom.y_m + o.victim_pos_noise_std_m * normal(rng),
+                                std::max(0.0, phantom.z_m + o.victim_z_noise_std_m * normal(rng))});
+    }
+  }
+};
+
+bool operator==(const StepOutput& a, const StepOutput& b) {
+  const auto& s = a.scan;
+  const auto& t = b.scan;
+  return a.time_s == b.time_s && s.angle_min_rad == t.angle_min_rad &&
+         s.angle_increment_rad == t.angle_increment_rad && s.range_min_m == t.range_min_m &&
+         s.range_max_m == t.range_max_m && s.ranges_m == t.ranges_m &&
+         s.sensor_in_robot == t.sensor_in_robot && a.tilted == b.tilted &&
+         a.victim_sensor_ran == b.victim_sensor_ran && a.detections == b.detections &&
+         a.collided == b.collided;
+}
+
+Simulator::Simulator(const World& world, SimOptions options, std::uint64_t seed)
+    : impl_(std::make_unique<Impl>(world, options, seed)) {}
+Simulator::~Simulator() = default;
+Simulator::Simulator(Simulator&&) noexcept = default;
+Simulator& Simulator::operator=(Simulator&&) noexcept = default;
+
+const StepOutput& Simulator::step(const SimCommand& command) {
+  auto& m = *impl_;
+  const auto& o = m.o;
+  if (!std::isfinite(command.v_mps) || !std::isfinite(command.omega_radps))
+    throw LogicError("Simulator::step: command (" + std::to_string(command.v_mps) + ", " +
+                     std::to_string(command.omega_radps) + ") is not finite");
+  m.out.collided = false;
+  m.out.victim_sensor_ran = false;
+  m.out.detections.clear();
+  if (m.fate != Fate::kAlive) {
+    m.t_s += o.dt_s;
+    m.out.time_s = m.t_s;
+    m.out.scan.ranges_m.clear();
+    m.out.tilted = {};
+    return m.out;
+  }
+  m.applyEvents();
+  double v = std::clamp(command.v_mps, -o.max_speed_mps, o.max_speed_mps);
+  double w = std::clamp(command.omega_radps, -o.max_omega_radps, o.max_omega_radps);
+  if (m.battery <= 0.0) v = w = 0.0;
+  const double change = std::min(1.0, std::fabs(v - m.prev.v_mps) / o.escape_dv_ref_mps +
+                                          std::fabs(w - m.prev.omega_radps) /
+                                              o.escape_domega_ref_radps);
+  const double alpha = std::min(1.0, o.dt_s / o.escape_variety_tau_s);
+  m.variety += alpha * (change - m.variety);
+  m.prev = {v, w};
+
+  const double r_before = m.roughAt(m.pose.x_m, m.pose.y_m);
+  m.move(v, w);
+  if (m.stalled && m.t_s + o.dt_s - m.stalls.back().start_s >= o.stall_unsolvable_after_s - 1e-9)
+    m.endMission(Fate::kStallTimeout, m.stalls.back().start_s);
+
+  const double wheel_m = std::fabs(v) * o.dt_s;
+  m.battery = std::max(0.0, m.battery - o.battery_idle_per_s * o.dt_s -
+                                o.battery_per_m * wheel_m * (1.0 + o.battery_rough_factor * r_before));
+  m.t_s += o.dt_s;
+  m.out.time_s = m.t_s;
+  if (m.fate != Fate::kAlive) {
+    m.out.scan.ranges_m.clear();
+    m.out.tilted = {};
+    return m.out;
+  }
+
+  const double r_here = m.roughAt(m.pose.x_m, m.pose.y_m);
+  const double speed_frac = std::fabs(v) / o.max_speed_mps;
+  double tp = 0.0, tr = 0.0;
+  m.terrainTilt(tp, tr);
+  const double sigma_tilt =
+      o.tilt_rough_std_rad * r_here * (o.tilt_speed_floor + (1.0 - o.tilt_speed_floor) * speed_frac);
+  m.pitch_rad = tp + sigma_tilt * m.normal(m.rng);
+  m.roll_rad = tr + sigma_tilt * m.normal(m.rng);
+  m.scanHorizontal(speed_frac, r_here);
+  m.scanTilted();
+  if (m.t_s + 1e-9 >= m.next_victim_s) {
+    m.victimSensor();
+    m.next_victim_s += o.victim_period_s;
+  }
+  return m.out;
+}
+
+PhotoResult Simulator::takePhoto(int id) {
+  auto& m = *impl_;
+  const bool is_victim = id >= 0 && id < static_cast<int>(m.victims.size());
+  if (is_victim ? !m.reported_victims.count(id) : !m.false_positives.count(id))
+    throw LogicError("Simulator::takePhoto: id " + std::to_string(id) +
+                     " was never reported by the victim sensor");
+  PhotoResult r;
+  if (m.fate != Fate::kAlive) return r;
+  double tx = 0, ty = 0, tz = 0, occ = 0;
+  if (is_victim) {
+    const auto& v = m.victims[id];
+    tx = v.x_m, ty = v.y_m, tz = v.z_m, occ = v.occlusion;
+  } else {
+    const auto& p = m.false_positives.at(id);
+    tx = p.x_m, ty = p.y_m, tz = p.z_m;
+  }
+  r.distance_m = std::hypot(tx - m.pose.x_m, ty - m.pose.y_m);
+  r.in_view = r.distance_m <= m.o.photo_max_range_m && m.lineOfSight(m.pose.x_m, m.pose.y_m, tx, ty);
+  auto& views = m.viewpoints[id];
+  if (r.in_view) {
+    const double bearing = std::atan2(m.pose.y_m - ty, m.pose.x_m - tx);
+    const bool distinct = std::all_of(views.begin(), views.end(), [&](double b) {
+      return std::fabs(wrap(b - bearing)) >= m.o.viewpoint_separation_rad;
+    });
+    if (distinct) views.push_back(bearing);
+  }
+  r.distinct_viewpoints = static_cast<int>(views.size());
+  if (r.in_view && is_victim)
+    r.probability = m.photo.successProbability(occ, tz, r.distance_m, r.distinct_viewpoints);
+  r.shows_victim = m.uniform(m.rng) < r.probability;
+  return r;
+}
+
+double Simulator::time() const { return impl_->t_s; }
+const robot::Pose2D& Simulator::truePose() const { return impl_->pose; }
+const robot::Pose2D& Simulator::odometryPose() const { return impl_->odom; }
+double Simulator::groundZ() const { return impl_->groundAt(impl_->pose.x_m, impl_->pose.y_m); }
+bool Simulator::stalled() const { return impl_->stalled; }
+const std::vector<StallInterval>& Simulator::stalls() const { return impl_->stalls; }
+bool Simulator::alive() const { return impl_->fate == Fate::kAlive; }
+Fate Simulator::fate() const { return impl_->fate; }
+std::optional<double> Simulator::timeToLive() const { return impl_->ttl; }
+double Simulator::battery() const { return impl_->battery; }
+bool Simulator::inComm() const {
+  const auto& m = *impl_;
+  for (const auto& s : m.stations) {
+    if (std::hypot(s.x_m - m.pose.x_m, s.y_m - m.pose.y_m) > s.range_m) continue;
+    if (!m.o.comm_requires_line_of_sight || m.lineOfSight(m.pose.x_m, m.pose.y_m, s.x_m, s.y_m))
+      return true;
+  }
+  return false;
+}
+double Simulator::distanceTravelled() const { return impl_->distance_m; }
+bool Simulator::isTrueVictim(int id) const {
+  return id >= 0 && id < static_cast<int>(impl_->victims.size());
+}
+bool Simulator::isWallAt(double x_m, double y_m) const {
+  const long i = impl_->cellIndex(x_m, y_m);
+  return i >= 0 && impl_->block[i] == kWall;
+}
+const StepOutput& Simulator::lastOutput() const { return impl_->out; }
+const SimOptions& Simulator::options() const { return impl_->o; }
+
+}  // namespace ctxsar::sim

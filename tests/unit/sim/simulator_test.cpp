@@ -1,0 +1,461 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/sim/photo_model.hpp>
+#include <ctxsar/sim/simulator.hpp>
+#include <ctxsar/sim/world.hpp>
+#include <functional>
+#include <vector>
+
+using ctxsar::LogicError;
+using namespace ctxsar::sim;
+namespace cw = ctxsar::world;
+
+namespace {
+
+using CellFn = std::function<std::uint8_t(double x_m, double y_m)>;
+
+/// A w_m x h_m room from (0, 0), cells of res_m, a one-cell wall border, plus inner walls where
+/// `wall(x, y)` is true; terrain layers from the given functions (empty: no layer).
+struct WorldSpec {
+  double w_m = 10.0, h_m = 10.0, res_m = 0.1;
+  std::function<bool(double, double)> wall;
+  CellFn height, roughness, holes;
+  double height_scale_m = 0.01;
+  std::vector<Victim> victims;
+  std::vector<CommStation> stations;
+  std::vector<BlockEvent> events;
+  Pose2 start{2.0, 5.0, 0.0};
+};
+
+World makeWorld(const WorldSpec& s) {
+  cw::OccupancyGrid walls;
+  auto& g = walls.geometry;
+  g.width = static_cast<int>(std::lround(s.w_m / s.res_m));
+  g.height = static_cast<int>(std::lround(s.h_m / s.res_m));
+  g.resolution_m = s.res_m;
+  walls.data.assign(static_cast<std::size_t>(g.width) * g.height, 0);
+  auto layer = [&](const CellFn& f) {
+    std::optional<cw::GridLayer<std::uint8_t>> l;
+    if (!f) return l;
+    l.emplace();
+    l->geometry = g;
+    l->data.resize(walls.data.size());
+    for (int iy = 0; iy < g.height; ++iy)
+      for (int ix = 0; ix < g.width; ++ix)
+        l->data[iy * g.width + ix] = f((ix + 0.5) * s.res_m, (iy + 0.5) * s.res_m);
+    return l;
+  };
+  for (int iy = 0; iy < g.height; ++iy) {
+    for (int ix = 0; ix < g.width; ++ix) {
+      const bool border = ix == 0 || iy == 0 || ix == g.width - 1 || iy == g.height - 1;
+      const bool inner = s.wall && s.wall((ix + 0.5) * s.res_m, (iy + 0.5) * s.res_m);
+      if (border || inner) walls.data[iy * g.width + ix] = 100;
+    }
+  }
+  Terrain t;
+  t.height = layer(s.height);
+  t.height_scale_m = s.height_scale_m;
+  t.roughness = layer(s.roughness);
+  t.holes = layer(s.holes);
+  return World(walls, t, s.victims, s.stations, s.events, s.start);
+}
+
+/// Options that keep the statistical tests fast (few beams), physics unchanged.
+SimOptions fastOptions() {
+  SimOptions o;
+  o.laser_beams = 8;
+  o.tilted_beams = 1;
+  o.clutter_samples = 4;
+  return o;
+}
+
+CellFn uniformRoughness(double r) {
+  const auto gray = static_cast<std::uint8_t>(std::lround(r * 255.0));
+  return [gray](double, double) { return gray; };
+}
+
+}  // namespace
+
+TEST(Simulator, SameSeedSameRunDifferentSeedDifferentRun) {
+  WorldSpec s;
+  s.w_m = 20.0;
+  s.h_m = 20.0;
+  s.roughness = [](double x, double) { return static_cast<std::uint8_t>(x > 10.0 ? 200 : 0); };
+  s.victims = {{0, 8.0, 6.0, 0.5, 0.3}, {1, 14.0, 12.0, 0.0, 0.0}};
+  s.start = {3.0, 5.0, 0.0};
+  const World w = makeWorld(s);
+  auto run = [&](std::uint64_t seed) {
+    Simulator sim(w, SimOptions{}, seed);
+    std::vector<StepOutput> outs;
+    std::vector<ctxsar::robot::Pose2D> poses, odoms;
+    for (int k = 0; k < 1000; ++k) {
+      const SimCommand c{0.8 + 0.5 * std::sin(k * 0.01), 0.6 * std::sin(k * 0.023)};
+      outs.push_back(sim.step(c));
+      poses.push_back(sim.truePose());
+      odoms.push_back(sim.odometryPose());
+    }
+    return std::make_tuple(outs, poses, odoms);
+  };
+  const auto a = run(42), b = run(42), c = run(43);
+  EXPECT_TRUE(std::get<0>(a) == std::get<0>(b));
+  EXPECT_TRUE(std::get<1>(a) == std::get<1>(b));
+  EXPECT_TRUE(std::get<2>(a) == std::get<2>(b));
+  EXPECT_FALSE(std::get<2>(a) == std::get<2>(c));
+  EXPECT_FALSE(std::get<0>(a) == std::get<0>(c));
+}
+
+TEST(Simulator, CannotPassThroughAWall) {
+  WorldSpec s;
+  s.wall = [](double x, double) { return x > 5.0 && x < 5.1; };  // one cell thick
+  const World w = makeWorld(s);
+  Simulator sim(w, fastOptions(), 1);
+  bool collided = false;
+  for (int k = 0; k < 100; ++k) collided |= sim.step({1.5, 0.0}).collided;
+  EXPECT_TRUE(collided);
+  EXPECT_LT(sim.truePose().x_m, 5.0 - 0.3 + 1e-9);
+  EXPECT_GT(sim.truePose().x_m, 4.5);
+  // Rotation in place is still possible, and backing away works.
+  for (int k = 0; k < 10; ++k) sim.step({-0.5, 0.0});
+  EXPECT_LT(sim.truePose().x_m, 4.4);
+}
+
+TEST(Simulator, LaserRangesMatchAHandComputedRoom) {
+  WorldSpec s;
+  s.start = {5.0, 5.0, 0.0};
+  const World w = makeWorld(s);
+  SimOptions o;
+  o.laser_noise_std_m = 0.0;
+  Simulator sim(w, o, 7);
+  const auto& scan = sim.step({0.0, 0.0}).scan;
+  ASSERT_EQ(scan.ranges_m.size(), 271u);
+  EXPECT_NEAR(scan.angle_min_rad, -135.0 * M_PI / 180.0, 1e-12);
+  // Inner faces of the border are at 0.1 m and 9.9 m: 4.9 m from the centre.
+  EXPECT_NEAR(scan.ranges_m[135], 4.9, 1e-4);  // ahead (+x)
+  EXPECT_NEAR(scan.ranges_m[225], 4.9, 1e-4);  // left (+y)
+  EXPECT_NEAR(scan.ranges_m[45], 4.9, 1e-4);   // right (-y)
+  EXPECT_NEAR(scan.ranges_m[180], 4.9 * std::sqrt(2.0), 1e-3);  // the corner, 45 deg
+  // 30 deg: hits the x = 9.9 face at 4.9 / cos 30.
+  EXPECT_NEAR(scan.ranges_m[165], 4.9 / std::cos(M_PI / 6), 1e-3);
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) EXPECT_TRUE(scan.isHit(i)) << i;
+}
+
+TEST(Simulator, TiltedLaserSeesTheGroundAheadAndHolesBelow) {
+  WorldSpec s;
+  s.start = {3.0, 5.0, 0.0};
+  SimOptions o;
+  o.tilted_noise_std_m = 0.0;
+  {
+    Simulator sim(makeWorld(s), o, 3);
+    const auto& tw = sim.step({0.0, 0.0}).tilted;
+    ASSERT_EQ(tw.hits.size(), 91u);
+    const auto& mid = tw.hits[45];
+    EXPECT_NEAR(mid.x_m - 3.0, 0.5 / std::tan(0.165), 0.05);  // ~3 m ahead on flat ground
+    EXPECT_NEAR(mid.z_m, 0.0, 1e-6);
+    EXPECT_NEAR(tw.sensor_origin.z_m, 0.5, 1e-12);
+  }
+  s.holes = [](double x, double) { return static_cast<std::uint8_t>(x > 5.5 && x < 7.5 ? 0 : 254); };
+  {
+    Simulator sim(makeWorld(s), o, 3);
+    const auto& tw = sim.step({0.0, 0.0}).tilted;
+    // The centre beam falls into the hole and hits its far side, well below the floor.
+    const auto hit = std::find_if(tw.hits.begin(), tw.hits.end(), [](const Point3d& p) {
+      return std::fabs(p.y_m - 5.0) < 0.05;
+    });
+    ASSERT_NE(hit, tw.hits.end());
+    EXPECT_NEAR(hit->x_m, 7.5, 0.11);
+    EXPECT_LT(hit->z_m, -0.1);
+  }
+}
+
+TEST(Simulator, RoughGroundAtSpeedCorruptsTheScan) {
+  auto corrupted = [](double roughness) {
+    WorldSpec s;
+    s.w_m = 30.0;
+    s.h_m = 10.0;
+    s.roughness = uniformRoughness(roughness);
+    s.start = {2.0, 5.0, 0.0};
+    SimOptions o;
+    o.stall_rate_per_s = 0.0;  // keep moving
+    Simulator sim(makeWorld(s), o, 11);
+    int bad = 0, total = 0;
+    for (int k = 0; k < 100; ++k) {
+      const auto& out = sim.step({1.5, 0.0});
+      const auto& p = sim.truePose();
+      // Beam straight ahead should see the far wall (29.9 m) or be out of range.
+      const auto& scan = out.scan;
+      const float r = scan.ranges_m[135];
+      const double expected = 29.9 - p.x_m;
+      if (std::fabs(expected - 20.0) < 0.2) continue;  // at the range limit either is right
+      ++total;
+      if (expected < 20.0 && std::fabs(r - expected) > 0.5) ++bad;
+      if (expected > 20.0 && scan.isHit(135)) ++bad;
+    }
+    return static_cast<double>(bad) / total;
+  };
+  EXPECT_EQ(corrupted(0.0), 0.0);
+  EXPECT_GT(corrupted(1.0), 0.2);
+}
+
+TEST(Simulator, OdometryDriftsMoreOnRoughGround) {
+  auto drift = [](double roughness) {
+    WorldSpec s;
+    s.w_m = 30.0;
+    s.roughness = uniformRoughness(roughness);
+    SimOptions o = fastOptions();
+    o.stall_rate_per_s = 0.0;
+    double sum = 0.0;
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+      Simulator sim(makeWorld(s), o, seed);
+      for (int k = 0; k < 100; ++k) sim.step({1.0, 0.1});
+      sum += std::hypot(sim.truePose().x_m - sim.odometryPose().x_m,
+                        sim.truePose().y_m - sim.odometryPose().y_m);
+    }
+    return sum / 20;
+  };
+  const double smooth = drift(0.0), rough = drift(1.0);
+  EXPECT_GT(smooth, 0.0);
+  EXPECT_GT(rough, smooth * 3);
+}
+
+TEST(Simulator, AHoleEndsTheMission) {
+  WorldSpec s;
+  s.holes = [](double x, double) { return static_cast<std::uint8_t>(x > 7.0 && x < 8.0 ? 0 : 254); };
+  Simulator sim(makeWorld(s), fastOptions(), 5);
+  for (int k = 0; k < 100; ++k) sim.step({1.0, 0.0});
+  EXPECT_FALSE(sim.alive());
+  EXPECT_EQ(sim.fate(), Fate::kFellInHole);
+  ASSERT_TRUE(sim.timeToLive());
+  EXPECT_NEAR(*sim.timeToLive(), 5.0, 0.3);
+  const auto pose = sim.truePose();
+  EXPECT_NEAR(sim.time(), 10.0, 1e-6);  // time still advances
+  EXPECT_TRUE(sim.step({1.0, 0.0}).scan.ranges_m.empty());
+  EXPECT_EQ(sim.truePose(), pose);
+}
+
+TEST(Simulator, ABigRampTakenFastRollsTheRobotOver) {
+  auto run = [](double v) {
+    WorldSpec s;
+    s.w_m = 20.0;
+    // 20 deg ramp from x = 8 to x = 10 (0.73 m rise), flat above.
+    s.height = [](double x, double) {
+      const double h = std::clamp((x - 8.0) * std::tan(20.0 * M_PI / 180.0), 0.0, 0.73);
+      return static_cast<std::uint8_t>(std::lround(h / 0.01));
+    };
+    const World w = makeWorld(s);
+    int rolled = 0;
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+      Simulator sim(w, fastOptions(), seed);
+      for (int k = 0; k < 300 && sim.alive(); ++k) sim.step({v, 0.0});
+      rolled += sim.fate() == Fate::kRolledOver;
+    }
+    return rolled;
+  };
+  // Fast, the robot rolls over unless the ramp's foot stalls it first (slopes add to hardness).
+  EXPECT_GE(run(1.0), 14);
+  EXPECT_EQ(run(0.3), 0);
+}
+
+TEST(Simulator, StallProbabilityGrowsWithSpeedAndRoughness) {
+  auto stalledShare = [](double roughness, double v) {
+    WorldSpec s;
+    s.w_m = 30.0;
+    s.roughness = uniformRoughness(roughness);
+    const World w = makeWorld(s);
+    int n = 0;
+    for (std::uint64_t seed = 0; seed < 200; ++seed) {
+      Simulator sim(w, fastOptions(), 1000 + seed);
+      for (int k = 0; k < 100; ++k) sim.step({v, 0.0});
+      n += !sim.stalls().empty();
+    }
+    return n;
+  };
+  const int smooth = stalledShare(0.0, 1.0);
+  const int slow = stalledShare(0.5, 0.5);   // expected ~22% of 200
+  const int fast = stalledShare(0.5, 1.0);   // ~63%
+  const int rough = stalledShare(1.0, 0.5);  // ~39%
+  EXPECT_EQ(smooth, 0);
+  EXPECT_GT(fast, slow + 40);
+  EXPECT_GT(rough, slow + 15);
+}
+
+TEST(Simulator, AStalledRobotEscapesByManoeuvringNotByPushing) {
+  WorldSpec s;
+  s.w_m = 40.0;
+  s.roughness = uniformRoughness(1.0);
+  const World w = makeWorld(s);
+  auto escaped = [&](bool fine, int& timeouts) {
+    int n = 0;
+    timeouts = 0;
+    for (std::uint64_t seed = 0; seed < 200; ++seed) {
+      Simulator sim(w, fastOptions(), 5000 + seed);
+      while (!sim.stalled() && sim.time() < 60.0) sim.step({1.5, 0.0});
+      if (!sim.stalled()) continue;  // (never happens at this rate)
+      for (int k = 0; k < 700 && sim.stalled(); ++k) {
+        const SimCommand c = fine ? SimCommand{(k / 2) % 2 ? 0.15 : -0.15, (k / 2) % 2 ? 0.4 : -0.4}
+                                  : SimCommand{1.0, 0.0};
+        sim.step(c);
+      }
+      n += sim.alive() && !sim.stalled();
+      if (sim.fate() == Fate::kStallTimeout) {
+        ++timeouts;
+        EXPECT_DOUBLE_EQ(*sim.timeToLive(), sim.stalls().back().start_s);
+      }
+    }
+    return n;
+  };
+  int fine_timeouts = 0, coarse_timeouts = 0;
+  const int fine = escaped(true, fine_timeouts);
+  const int coarse = escaped(false, coarse_timeouts);
+  EXPECT_GT(fine, 170);
+  EXPECT_LT(coarse, 30);
+  EXPECT_GT(coarse_timeouts, 150);  // pushing for 60 s: unsolvable
+}
+
+TEST(PhotoModel, SuccessRisesWithViewpointsAndElevatedVictimsNeedDistance) {
+  const PhotoModel m;
+  const double p1 = m.successProbability(0.7, 0.0, 2.0, 1);
+  const double p2 = m.successProbability(0.7, 0.0, 2.0, 2);
+  const double p3 = m.successProbability(0.7, 0.0, 2.0, 3);
+  EXPECT_LT(p1, p2);
+  EXPECT_LT(p2, p3);
+  // An elevated victim (2 m): too close it is out of the frame; far, resolution drops.
+  const double near = m.successProbability(0.0, 2.0, 1.0, 1);
+  const double mid = m.successProbability(0.0, 2.0, 4.5, 1);
+  const double far = m.successProbability(0.0, 2.0, 15.0, 1);
+  EXPECT_LT(near, 0.3);
+  EXPECT_GT(mid, 0.8);
+  EXPECT_LT(far, mid / 2);
+  EXPECT_LT(m.successProbability(0.0, 2.0, 2.0, 1), mid);
+  EXPECT_EQ(m.successProbability(1.0, 0.0, 2.0, 5), 0.0);
+  EXPECT_THROW(PhotoModel(PhotoModelOptions{.max_success = 1.5}), LogicError);
+}
+
+TEST(Simulator, PhotosCountDistinctViewpoints) {
+  WorldSpec s;
+  s.victims = {{0, 6.0, 5.0, 0.0, 0.5}};
+  s.start = {4.0, 5.0, 0.0};
+  SimOptions o = fastOptions();
+  Simulator sim(makeWorld(s), o, 9);
+  EXPECT_THROW(sim.takePhoto(0), LogicError);  // not yet reported
+  bool seen = false;
+  for (int k = 0; k < 100 && !seen; ++k)
+    for (const auto& d : sim.step({0.0, 0.0}).detections) seen |= d.id == 0;
+  ASSERT_TRUE(seen);
+  const auto a = sim.takePhoto(0);
+  EXPECT_TRUE(a.in_view);
+  EXPECT_EQ(a.distinct_viewpoints, 1);
+  EXPECT_NEAR(a.distance_m, 2.0, 1e-9);
+  EXPECT_EQ(sim.takePhoto(0).distinct_viewpoints, 1);  // same place
+  // Drive round to the side of the victim: a new viewpoint.
+  for (int k = 0; k < 16; ++k) sim.step({0.0, 1.0});  // turn to ~+90 deg
+  for (int k = 0; k < 20; ++k) sim.step({1.0, 0.0});  // 2 m up
+  const auto b = sim.takePhoto(0);
+  EXPECT_EQ(b.distinct_viewpoints, 2);
+  EXPECT_GT(b.probability, a.probability);
+}
+
+TEST(Simulator, VictimSensorFindsVictimsWithStableIdsAndFalsePositivesInClutter) {
+  auto run = [](double roughness, int& true_hits, int& fps, bool& fp_photo_shows) {
+    WorldSpec s;
+    s.w_m = 20.0;
+    s.roughness = uniformRoughness(roughness);
+    s.victims = {{0, 6.0, 5.5, 0.3, 0.2}};
+    SimOptions o = fastOptions();
+    o.clutter_samples = 16;
+    Simulator sim(makeWorld(s), o, 21);
+    true_hits = fps = 0;
+    fp_photo_shows = false;
+    for (int k = 0; k < 3000; ++k) {
+      for (const auto& d : sim.step({0.0, 0.0}).detections) {
+        if (d.id == 0) {
+          ++true_hits;
+          EXPECT_NEAR(d.x_m, 6.0, 1.0);
+          EXPECT_NEAR(d.y_m, 5.5, 1.0);
+        } else {
+          EXPECT_GE(d.id, 1);
+          EXPECT_FALSE(sim.isTrueVictim(d.id));
+          ++fps;
+          const auto photo = sim.takePhoto(d.id);
+          fp_photo_shows |= photo.shows_victim;
+          EXPECT_EQ(photo.probability, 0.0);
+        }
+      }
+    }
+  };
+  int clean_true = 0, clean_fp = 0, clutter_true = 0, clutter_fp = 0;
+  bool clean_shows = false, clutter_shows = false;
+  run(0.0, clean_true, clean_fp, clean_shows);
+  run(1.0, clutter_true, clutter_fp, clutter_shows);
+  EXPECT_GT(clean_true, 200);  // 600 runs, p ~ 0.6
+  EXPECT_GT(clutter_fp, 40);   // ~0.15 per run
+  EXPECT_GT(clutter_fp, clean_fp + 30);
+  EXPECT_FALSE(clean_shows);
+  EXPECT_FALSE(clutter_shows);
+}
+
+TEST(Simulator, BatteryDrainsFasterWhenDrivingAndOnRoughGround) {
+  auto level = [](double roughness, double v) {
+    WorldSpec s;
+    s.w_m = 40.0;
+    s.roughness = uniformRoughness(roughness);
+    SimOptions o = fastOptions();
+    o.stall_rate_per_s = 0.0;
+    Simulator sim(makeWorld(s), o, 4);
+    for (int k = 0; k < 200; ++k) sim.step({v, 0.0});
+    return sim.battery();
+  };
+  const double idle = level(0.0, 0.0), drive = level(0.0, 1.0), rough = level(1.0, 1.0);
+  EXPECT_NEAR(idle, 1.0 - 20.0 / 3600.0, 1e-9);
+  EXPECT_LT(drive, idle);
+  EXPECT_LT(rough, drive);
+  EXPECT_GE(rough, 0.0);
+}
+
+TEST(Simulator, CommunicationWithinRangeOfAStation) {
+  WorldSpec s;
+  s.w_m = 20.0;
+  s.stations = {{2.0, 5.0, 3.0}};
+  Simulator sim(makeWorld(s), fastOptions(), 1);
+  sim.step({0.0, 0.0});
+  EXPECT_TRUE(sim.inComm());
+  for (int k = 0; k < 50; ++k) sim.step({1.0, 0.0});
+  EXPECT_FALSE(sim.inComm());
+}
+
+TEST(Simulator, AnEventBlocksAPassageAtItsTime) {
+  auto run = [](bool with_event, double& beam_before, double& beam_after) {
+    WorldSpec s;
+    // A wall at x = 5 with a door for y in [4, 6].
+    s.wall = [](double x, double y) { return x > 5.0 && x < 5.1 && (y < 4.0 || y > 6.0); };
+    if (with_event) s.events = {{3.0, 5.05, 4.0, 5.05, 6.0, 0.2}};
+    SimOptions o = fastOptions();
+    o.laser_beams = 3;  // -135, 0, +135 deg
+    o.laser_noise_std_m = 0.0;
+    Simulator sim(makeWorld(s), o, 8);
+    beam_before = sim.step({0.0, 0.0}).scan.ranges_m[1];
+    EXPECT_FALSE(sim.isWallAt(5.05, 5.0));
+    for (int k = 0; k < 35; ++k) sim.step({0.0, 0.0});
+    beam_after = sim.lastOutput().scan.ranges_m[1];
+    EXPECT_EQ(sim.isWallAt(5.05, 5.0), with_event);
+    for (int k = 0; k < 60; ++k) sim.step({1.0, 0.0});
+    return sim.truePose().x_m;
+  };
+  double before = 0, after = 0;
+  EXPECT_GT(run(false, before, after), 6.0);
+  EXPECT_NEAR(before, 7.9, 1e-3);
+  EXPECT_NEAR(after, 7.9, 1e-3);
+  EXPECT_LT(run(true, before, after), 5.0 - 0.2);
+  EXPECT_NEAR(before, 7.9, 1e-3);
+  EXPECT_LT(after, 3.0);
+}
+
+TEST(Simulator, RejectsBadOptionsAndCommands) {
+  const World w = makeWorld(WorldSpec{});
+  SimOptions o;
+  o.dt_s = 1.0;
+  EXPECT_THROW(Simulator(w, o, 1), LogicError);
+  Simulator sim(w, SimOptions{}, 1);
+  EXPECT_THROW(sim.step({std::nan(""), 0.0}), LogicError);
+}
