@@ -41,9 +41,10 @@ double PhotoModel::successProbability(double occlusion, double victim_z_m, doubl
   const double p_res =
       1.0 / (1.0 + std::pow(distance_m / o.half_resolution_range_m, o.resolution_exponent));
   const double angle = std::fabs(std::atan2(victim_z_m - o.camera_height_m, distance_m));
-  const double p_elev = angle <= o.vertical_half_fov_rad
-                            ? 1.0
-                            : std::exp(-(angle - o.vertical_half_fov_rad) / o.elevation_falloff_rad);
+  const double p_elev =
+      angle <= o.vertical_half_fov_rad
+          ? 1.0
+          : std::exp(-(angle - o.vertical_half_fov_rad) / o.elevation_falloff_rad);
   const double p_visible = 1.0 - std::pow(occlusion, k);
   return std::clamp(o.max_success * p_res * p_elev * p_visible, 0.0, 1.0);
 }

@@ -34,8 +34,8 @@ double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 enum class RayKind { kMiss, kWallHit, kGroundHit };
 struct RayHit {
   RayKind kind = RayKind::kMiss;
-  double t_m = 0.0;   ///< horizontal distance
-  long cell = -1;     ///< the cell hit
+  double t_m = 0.0;  ///< horizontal distance
+  long cell = -1;    ///< the cell hit
 };
 
 }  // namespace
@@ -63,8 +63,7 @@ void SimOptions::validate() const {
   nonNegative(laser_rough_noise_std_m, "laser_rough_noise_std_m");
   nonNegative(tilt_rough_std_rad, "tilt_rough_std_rad");
   fraction(tilt_speed_floor, "tilt_speed_floor");
-  require(tilted_beams >= 1 && tilted_beams <= 4096, "tilted_beams", tilted_beams,
-          "in [1, 4096]");
+  require(tilted_beams >= 1 && tilted_beams <= 4096, "tilted_beams", tilted_beams, "in [1, 4096]");
   require(std::isfinite(tilted_fov_rad) && tilted_fov_rad >= 0.0 && tilted_fov_rad < M_PI,
           "tilted_fov_rad", tilted_fov_rad, "in [0, pi)");
   positive(tilted_range_m, "tilted_range_m");
@@ -274,9 +273,11 @@ struct Simulator::Impl {
       const double res = g.resolution_m;
       const double sx = e.x1_m - e.x0_m, sy = e.y1_m - e.y0_m, len2 = sx * sx + sy * sy;
       const int ix0 = std::max(0, static_cast<int>(std::floor((minx - g.origin_x_m) / res)));
-      const int ix1 = std::min(g.width - 1, static_cast<int>(std::floor((maxx - g.origin_x_m) / res)));
+      const int ix1 =
+          std::min(g.width - 1, static_cast<int>(std::floor((maxx - g.origin_x_m) / res)));
       const int iy0 = std::max(0, static_cast<int>(std::floor((miny - g.origin_y_m) / res)));
-      const int iy1 = std::min(g.height - 1, static_cast<int>(std::floor((maxy - g.origin_y_m) / res)));
+      const int iy1 =
+          std::min(g.height - 1, static_cast<int>(std::floor((maxy - g.origin_y_m) / res)));
       for (int iy = iy0; iy <= iy1; ++iy) {
         for (int ix = ix0; ix <= ix1; ++ix) {
           const double cx = g.origin_x_m + (ix + 0.5) * res, cy = g.origin_y_m + (iy + 0.5) * res;
@@ -313,10 +314,10 @@ struct Simulator::Impl {
 
   void integrateOdometry(double ds_wheel, double dth_wheel) {
     const double ds = ds_wheel * (1.0 + o.odom_trans_noise_fraction * normal(rng));
-    const double dth = dth_wheel * (1.0 + o.odom_rot_noise_fraction * normal(rng)) +
-                       o.odom_rot_noise_rad_per_sqrt_m * std::sqrt(std::fabs(ds_wheel)) *
-                           normal(rng) +
-                       o.odom_yaw_bias_rad_per_m * std::fabs(ds_wheel);
+    const double dth =
+        dth_wheel * (1.0 + o.odom_rot_noise_fraction * normal(rng)) +
+        o.odom_rot_noise_rad_per_sqrt_m * std::sqrt(std::fabs(ds_wheel)) * normal(rng) +
+        o.odom_yaw_bias_rad_per_m * std::fabs(ds_wheel);
     const double mid = odom.yaw_rad + dth / 2.0;
     odom.x_m += ds * std::cos(mid);
     odom.y_m += ds * std::sin(mid);
@@ -337,7 +338,8 @@ struct Simulator::Impl {
     const double slip_rot = o.slip_max_fraction * r_here * uniform(rng);
     const double ds = ds_cmd * (1.0 - slip), dth = dth_cmd * (1.0 - slip_rot);
     const double mid = pose.yaw_rad + dth / 2.0;
-    const int n_sub = std::max(1, static_cast<int>(std::ceil(std::fabs(ds) / (0.5 * g.resolution_m))));
+    const int n_sub =
+        std::max(1, static_cast<int>(std::ceil(std::fabs(ds) / (0.5 * g.resolution_m))));
     int cur = overlap(pose.x_m, pose.y_m);
     int done = 0;
     double x = pose.x_m, y = pose.y_m;
@@ -376,7 +378,8 @@ struct Simulator::Impl {
       return;
     }
     const double r_new = roughAt(pose.x_m, pose.y_m);
-    const double hardness = r_new + o.stall_slope_weight * std::min(1.0, slope / o.big_ramp_slope_rad);
+    const double hardness =
+        r_new + o.stall_slope_weight * std::min(1.0, slope / o.big_ramp_slope_rad);
     const double rate = o.stall_rate_per_s * hardness *
                         std::pow(std::fabs(v) / o.stall_ref_speed_mps, o.stall_speed_exponent);
     if (rate > 0.0 && uniform(rng) < 1.0 - std::exp(-rate * dt)) {
@@ -443,7 +446,8 @@ struct Simulator::Impl {
       }
       const double t = std::max(0.0, h.t_m + o.tilted_noise_std_m * std::cos(e) * normal(rng));
       Point3d p{pose.x_m + t * std::cos(psi), pose.y_m + t * std::sin(psi), z0 + t * tan_e};
-      if (h.kind == RayKind::kGroundHit) p.z_m += o.rubble_height_std_m * rough[h.cell] * normal(rng);
+      if (h.kind == RayKind::kGroundHit)
+        p.z_m += o.rubble_height_std_m * rough[h.cell] * normal(rng);
       tw.hits.push_back(p);
     }
   }
@@ -458,8 +462,8 @@ struct Simulator::Impl {
       if (std::fabs(wrap(std::atan2(dy, dx) - pose.yaw_rad)) > half_fov && d > 1e-9) continue;
       if (!lineOfSight(pose.x_m, pose.y_m, v.x_m, v.y_m)) continue;
       const double q = d / range;
-      const double p = o.victim_detect_max_prob * (1.0 - std::clamp(v.occlusion, 0.0, 1.0)) *
-                       (1.0 - q * q);
+      const double p =
+          o.victim_detect_max_prob * (1.0 - std::clamp(v.occlusion, 0.0, 1.0)) * (1.0 - q * q);
       if (uniform(rng) >= p) continue;
       const double sigma = o.victim_pos_noise_std_m * (1.0 + q);
       out.detections.push_back({v.id, v.x_m + sigma * normal(rng), v.y_m + sigma * normal(rng),
@@ -539,9 +543,9 @@ const StepOutput& Simulator::step(const SimCommand& command) {
   double v = std::clamp(command.v_mps, -o.max_speed_mps, o.max_speed_mps);
   double w = std::clamp(command.omega_radps, -o.max_omega_radps, o.max_omega_radps);
   if (m.battery <= 0.0) v = w = 0.0;
-  const double change = std::min(1.0, std::fabs(v - m.prev.v_mps) / o.escape_dv_ref_mps +
-                                          std::fabs(w - m.prev.omega_radps) /
-                                              o.escape_domega_ref_radps);
+  const double change =
+      std::min(1.0, std::fabs(v - m.prev.v_mps) / o.escape_dv_ref_mps +
+                        std::fabs(w - m.prev.omega_radps) / o.escape_domega_ref_radps);
   const double alpha = std::min(1.0, o.dt_s / o.escape_variety_tau_s);
   m.variety += alpha * (change - m.variety);
   m.prev = {v, w};
@@ -552,8 +556,9 @@ const StepOutput& Simulator::step(const SimCommand& command) {
     m.endMission(Fate::kStallTimeout, m.stalls.back().start_s);
 
   const double wheel_m = std::fabs(v) * o.dt_s;
-  m.battery = std::max(0.0, m.battery - o.battery_idle_per_s * o.dt_s -
-                                o.battery_per_m * wheel_m * (1.0 + o.battery_rough_factor * r_before));
+  m.battery =
+      std::max(0.0, m.battery - o.battery_idle_per_s * o.dt_s -
+                        o.battery_per_m * wheel_m * (1.0 + o.battery_rough_factor * r_before));
   m.t_s += o.dt_s;
   m.out.time_s = m.t_s;
   if (m.fate != Fate::kAlive) {
@@ -566,8 +571,8 @@ const StepOutput& Simulator::step(const SimCommand& command) {
   const double speed_frac = std::fabs(v) / o.max_speed_mps;
   double tp = 0.0, tr = 0.0;
   m.terrainTilt(tp, tr);
-  const double sigma_tilt =
-      o.tilt_rough_std_rad * r_here * (o.tilt_speed_floor + (1.0 - o.tilt_speed_floor) * speed_frac);
+  const double sigma_tilt = o.tilt_rough_std_rad * r_here *
+                            (o.tilt_speed_floor + (1.0 - o.tilt_speed_floor) * speed_frac);
   m.pitch_rad = tp + sigma_tilt * m.normal(m.rng);
   m.roll_rad = tr + sigma_tilt * m.normal(m.rng);
   m.scanHorizontal(speed_frac, r_here);
@@ -596,7 +601,8 @@ PhotoResult Simulator::takePhoto(int id) {
     tx = p.x_m, ty = p.y_m, tz = p.z_m;
   }
   r.distance_m = std::hypot(tx - m.pose.x_m, ty - m.pose.y_m);
-  r.in_view = r.distance_m <= m.o.photo_max_range_m && m.lineOfSight(m.pose.x_m, m.pose.y_m, tx, ty);
+  r.in_view =
+      r.distance_m <= m.o.photo_max_range_m && m.lineOfSight(m.pose.x_m, m.pose.y_m, tx, ty);
   auto& views = m.viewpoints[id];
   if (r.in_view) {
     const double bearing = std::atan2(m.pose.y_m - ty, m.pose.x_m - tx);

@@ -9,8 +9,8 @@ namespace ctxsar::sim {
 
 /// Constants of the photo model. Validated by PhotoModel's constructor.
 struct PhotoModelOptions {
-  double max_success = 0.95;          ///< best case (visible, in frame, close): a blurred shot remains
-  double camera_height_m = 0.5;       ///< camera above the ground the robot stands on
+  double max_success = 0.95;     ///< best case (visible, in frame, close): a blurred shot remains
+  double camera_height_m = 0.5;  ///< camera above the ground the robot stands on
   double vertical_half_fov_rad = 0.35;  ///< half the camera's vertical field of view (~20 deg)
   /// Beyond the field of view, success falls as exp(-excess / this) (the victim leaves the frame).
   double elevation_falloff_rad = 0.08;

@@ -28,8 +28,8 @@ struct Point3d {
 
 /// One sweep of the tilted laser in the world frame (the shape the elevation mapper takes).
 struct TiltedSweep {
-  Point3d sensor_origin;          ///< the laser's position when the sweep was taken
-  std::vector<Point3d> hits;      ///< beam returns (ground, ramps, walls)
+  Point3d sensor_origin;            ///< the laser's position when the sweep was taken
+  std::vector<Point3d> hits;        ///< beam returns (ground, ramps, walls)
   std::vector<Point3d> no_returns;  ///< for beams without a return: the point at max range
   friend bool operator==(const TiltedSweep&, const TiltedSweep&) = default;
 };
@@ -67,45 +67,45 @@ struct StallInterval {
 
 /// What one step produced. The scan and sweep are empty once the mission has ended.
 struct StepOutput {
-  double time_s = 0.0;     ///< simulated time at the end of the step
-  robot::LaserScan scan;   ///< horizontal laser, sensor frame (mounted at the robot's centre)
-  TiltedSweep tilted;      ///< tilted laser, world frame
-  bool victim_sensor_ran = false;  ///< the victim sensor runs every victim_period_s
+  double time_s = 0.0;    ///< simulated time at the end of the step
+  robot::LaserScan scan;  ///< horizontal laser, sensor frame (mounted at the robot's centre)
+  TiltedSweep tilted;     ///< tilted laser, world frame
+  bool victim_sensor_ran = false;           ///< the victim sensor runs every victim_period_s
   std::vector<VictimDetection> detections;  ///< when it ran
-  bool collided = false;   ///< translation was stopped by a wall this step
+  bool collided = false;                    ///< translation was stopped by a wall this step
   /// Field by field, the scan's ranges bit for bit (a no-return is +inf, never NaN).
   friend bool operator==(const StepOutput& a, const StepOutput& b);
 };
 
 /// The result of a photo request.
 struct PhotoResult {
-  bool shows_victim = false;  ///< the operator sees a victim (never for a false positive)
-  double probability = 0.0;   ///< the success probability that was drawn against
+  bool shows_victim = false;    ///< the operator sees a victim (never for a false positive)
+  double probability = 0.0;     ///< the success probability that was drawn against
   int distinct_viewpoints = 0;  ///< of this target so far, this photo included
   double distance_m = 0.0;      ///< robot centre to the target's true position (horizontal)
-  bool in_view = false;  ///< within photo_max_range_m and in line of sight (else p = 0)
+  bool in_view = false;         ///< within photo_max_range_m and in line of sight (else p = 0)
 };
 
 /// Every constant of the simulator, units in the names. docs/simulation.md gives the rationale.
 struct SimOptions {
   // Stepping and robot body.
-  double dt_s = 0.1;               ///< fixed step (10 Hz), in [0.01, 0.2]
-  double robot_radius_m = 0.3;     ///< circular footprint
-  double max_speed_mps = 1.5;      ///< |v| is clamped to this
-  double max_omega_radps = 2.0;    ///< |ω| is clamped to this
+  double dt_s = 0.1;             ///< fixed step (10 Hz), in [0.01, 0.2]
+  double robot_radius_m = 0.3;   ///< circular footprint
+  double max_speed_mps = 1.5;    ///< |v| is clamped to this
+  double max_omega_radps = 2.0;  ///< |ω| is clamped to this
   // Slip and odometry.
   double slip_max_fraction = 0.3;  ///< on roughness 1, up to this share of wheel travel is lost
   double odom_trans_noise_fraction = 0.02;  ///< std of the relative error of each step's distance
   double odom_rot_noise_fraction = 0.02;    ///< std of the relative error of each step's turn
   double odom_rot_noise_rad_per_sqrt_m = 0.01;  ///< heading random walk: std after 1 m driven
-  double odom_yaw_bias_rad_per_m = 0.001;   ///< systematic heading drift (wheel radius mismatch)
+  double odom_yaw_bias_rad_per_m = 0.001;  ///< systematic heading drift (wheel radius mismatch)
   // Horizontal laser.
   int laser_beams = 271;
   double laser_fov_rad = 270.0 * M_PI / 180.0;
   double laser_range_m = 20.0;
   double laser_min_range_m = 0.05;
-  double laser_height_m = 0.3;          ///< above the ground under the robot
-  double laser_noise_std_m = 0.01;      ///< range noise on smooth ground
+  double laser_height_m = 0.3;            ///< above the ground under the robot
+  double laser_noise_std_m = 0.01;        ///< range noise on smooth ground
   double laser_rough_noise_std_m = 0.05;  ///< extra range noise at roughness 1, full speed
   /// Std of the robot's random pitch and roll at roughness 1 and full speed (rubble rocks it).
   double tilt_rough_std_rad = 0.1;
@@ -115,18 +115,19 @@ struct SimOptions {
   double tilted_fov_rad = 90.0 * M_PI / 180.0;
   double tilted_range_m = 8.0;
   double tilted_height_m = 0.5;
-  double tilted_pitch_rad = 0.165;  ///< pitched down so it hits flat ground ~3 m ahead
-  double tilted_noise_std_m = 0.01;       ///< range noise along the beam
-  double rubble_height_std_m = 0.05;      ///< bumps of the rubble seen by the tilted laser at roughness 1
-  double hole_depth_m = 3.0;              ///< a hole's floor below the ground
+  double tilted_pitch_rad = 0.165;   ///< pitched down so it hits flat ground ~3 m ahead
+  double tilted_noise_std_m = 0.01;  ///< range noise along the beam
+  double rubble_height_std_m =
+      0.05;                   ///< bumps of the rubble seen by the tilted laser at roughness 1
+  double hole_depth_m = 3.0;  ///< a hole's floor below the ground
   // Victim sensor.
   double victim_period_s = 0.5;
   double victim_range_m = 6.0;
   double victim_fov_rad = 90.0 * M_PI / 180.0;
-  double victim_detect_max_prob = 0.9;  ///< per run, a visible victim at the sensor
+  double victim_detect_max_prob = 0.9;   ///< per run, a visible victim at the sensor
   double victim_pos_noise_std_m = 0.15;  ///< at the sensor; grows to 2x at range
   double victim_z_noise_std_m = 0.1;
-  double false_positive_base_per_run = 0.002;  ///< expected false positives per run, clean scene
+  double false_positive_base_per_run = 0.002;    ///< expected false positives per run, clean scene
   double false_positive_clutter_per_run = 0.15;  ///< extra at clutter 1 (rubble in view)
   int clutter_samples = 16;  ///< points sampled in the field of view to measure clutter
   double false_positive_max_z_m = 1.5;
@@ -141,13 +142,13 @@ struct SimOptions {
   // Communication.
   bool comm_requires_line_of_sight = false;
   // Hazards.
-  double stall_rate_per_s = 0.2;   ///< stall rate at roughness 1 and stall_ref_speed_mps
+  double stall_rate_per_s = 0.2;  ///< stall rate at roughness 1 and stall_ref_speed_mps
   double stall_ref_speed_mps = 1.0;
   double stall_speed_exponent = 2.0;
   double stall_slope_weight = 0.5;  ///< a slope of big_ramp_slope_rad counts as this much roughness
   double big_ramp_slope_rad = 15.0 * M_PI / 180.0;
-  double big_ramp_max_speed_mps = 0.4;  ///< faster on a big ramp: rollover
-  double escape_rate_per_s = 0.5;       ///< escape rate of ideal manoeuvring
+  double big_ramp_max_speed_mps = 0.4;   ///< faster on a big ramp: rollover
+  double escape_rate_per_s = 0.5;        ///< escape rate of ideal manoeuvring
   double escape_speed_scale_mps = 0.25;  ///< escape falls as exp(-|v| / this)
   double escape_variety_floor = 0.05;    ///< share of escape left to monotonous commands
   double escape_variety_tau_s = 2.0;     ///< memory of command changes

@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/sim/photo_model.hpp>
 #include <ctxsar/sim/simulator.hpp>
 #include <ctxsar/sim/world.hpp>
+#include <filesystem>
 #include <functional>
 #include <vector>
 
@@ -132,9 +134,9 @@ TEST(Simulator, LaserRangesMatchAHandComputedRoom) {
   ASSERT_EQ(scan.ranges_m.size(), 271u);
   EXPECT_NEAR(scan.angle_min_rad, -135.0 * M_PI / 180.0, 1e-12);
   // Inner faces of the border are at 0.1 m and 9.9 m: 4.9 m from the centre.
-  EXPECT_NEAR(scan.ranges_m[135], 4.9, 1e-4);  // ahead (+x)
-  EXPECT_NEAR(scan.ranges_m[225], 4.9, 1e-4);  // left (+y)
-  EXPECT_NEAR(scan.ranges_m[45], 4.9, 1e-4);   // right (-y)
+  EXPECT_NEAR(scan.ranges_m[135], 4.9, 1e-4);                   // ahead (+x)
+  EXPECT_NEAR(scan.ranges_m[225], 4.9, 1e-4);                   // left (+y)
+  EXPECT_NEAR(scan.ranges_m[45], 4.9, 1e-4);                    // right (-y)
   EXPECT_NEAR(scan.ranges_m[180], 4.9 * std::sqrt(2.0), 1e-3);  // the corner, 45 deg
   // 30 deg: hits the x = 9.9 face at 4.9 / cos 30.
   EXPECT_NEAR(scan.ranges_m[165], 4.9 / std::cos(M_PI / 6), 1e-3);
@@ -155,14 +157,15 @@ TEST(Simulator, TiltedLaserSeesTheGroundAheadAndHolesBelow) {
     EXPECT_NEAR(mid.z_m, 0.0, 1e-6);
     EXPECT_NEAR(tw.sensor_origin.z_m, 0.5, 1e-12);
   }
-  s.holes = [](double x, double) { return static_cast<std::uint8_t>(x > 5.5 && x < 7.5 ? 0 : 254); };
+  s.holes = [](double x, double) {
+    return static_cast<std::uint8_t>(x > 5.5 && x < 7.5 ? 0 : 254);
+  };
   {
     Simulator sim(makeWorld(s), o, 3);
     const auto& tw = sim.step({0.0, 0.0}).tilted;
     // The centre beam falls into the hole and hits its far side, well below the floor.
-    const auto hit = std::find_if(tw.hits.begin(), tw.hits.end(), [](const Point3d& p) {
-      return std::fabs(p.y_m - 5.0) < 0.05;
-    });
+    const auto hit = std::find_if(tw.hits.begin(), tw.hits.end(),
+                                  [](const Point3d& p) { return std::fabs(p.y_m - 5.0) < 0.05; });
     ASSERT_NE(hit, tw.hits.end());
     EXPECT_NEAR(hit->x_m, 7.5, 0.11);
     EXPECT_LT(hit->z_m, -0.1);
@@ -221,7 +224,9 @@ TEST(Simulator, OdometryDriftsMoreOnRoughGround) {
 
 TEST(Simulator, AHoleEndsTheMission) {
   WorldSpec s;
-  s.holes = [](double x, double) { return static_cast<std::uint8_t>(x > 7.0 && x < 8.0 ? 0 : 254); };
+  s.holes = [](double x, double) {
+    return static_cast<std::uint8_t>(x > 7.0 && x < 8.0 ? 0 : 254);
+  };
   Simulator sim(makeWorld(s), fastOptions(), 5);
   for (int k = 0; k < 100; ++k) sim.step({1.0, 0.0});
   EXPECT_FALSE(sim.alive());
@@ -458,4 +463,28 @@ TEST(Simulator, RejectsBadOptionsAndCommands) {
   EXPECT_THROW(Simulator(w, o, 1), LogicError);
   Simulator sim(w, SimOptions{}, 1);
   EXPECT_THROW(sim.step({std::nan(""), 0.0}), LogicError);
+}
+
+TEST(Simulator, RunsOnTheDefaultWorldWithoutLeavingTheFloor) {
+  const World w = World::load(std::filesystem::path(CTXSAR_SOURCE_DIR) / "maps" /
+                              "german_open_2008" / "world.yaml");
+  Simulator sim(w, SimOptions{}, 2008);
+  int with_hits = 0;
+  for (int k = 0; k < 1200 && sim.alive(); ++k) {
+    // A reactive wanderer: turn away when something is close ahead.
+    const auto& scan = sim.lastOutput().scan;
+    double front = 20.0;
+    for (std::size_t i = 115; i < 156 && i < scan.ranges_m.size(); ++i)
+      if (scan.isHit(i)) front = std::min(front, static_cast<double>(scan.ranges_m[i]));
+    const auto& out = sim.step(front < 1.2 ? SimCommand{0.0, 1.0} : SimCommand{0.5, 0.0});
+    if (!sim.alive()) break;
+    ASSERT_TRUE(out.scan.valid());
+    with_hits += std::any_of(out.scan.ranges_m.begin(), out.scan.ranges_m.end(),
+                             [](float r) { return std::isfinite(r); });
+    ASSERT_TRUE(w.isFloorAt(sim.truePose().x_m, sim.truePose().y_m) ||
+                w.isHoleAt(sim.truePose().x_m, sim.truePose().y_m));
+  }
+  EXPECT_GT(with_hits, 100);
+  EXPECT_GT(sim.distanceTravelled(), 5.0);
+  EXPECT_LT(sim.battery(), 1.0);
 }
