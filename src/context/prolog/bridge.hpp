@@ -32,6 +32,9 @@ std::string exceptionMessage(term_t exception);
 
 /// Text of a term (atom, string, number), UTF-8; "" when it has none.
 std::string textOf(term_t t);
+/// Text of a term converted with the given CVT_* flags (e.g. CVT_WRITEQ), UTF-8; "" when the
+/// conversion fails. Never leaves a string on SWI-Prolog's buffer stack.
+std::string textOf(term_t t, unsigned flags);
 
 /// Runs a goal once in module user with PL_Q_NODEBUG|PL_Q_CATCH_EXCEPTION. Returns true on
 /// success, false on failure; on an exception, sets *error to its message and returns false.

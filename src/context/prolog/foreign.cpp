@@ -287,12 +287,20 @@ const ContextSnapshot* currentSnapshot() { return tl_snapshot; }
 SnapshotScope::SnapshotScope(const ContextSnapshot* snapshot) : previous_(tl_snapshot) { tl_snapshot = snapshot; }
 SnapshotScope::~SnapshotScope() { tl_snapshot = previous_; }
 
-std::string textOf(term_t t) {
+std::string textOf(term_t t, unsigned flags) {
+  // BUF_STACK strings are freed only when a foreign predicate returns; called from C++ they
+  // would pile up until SWI-Prolog aborts ("Too many stacked strings"). Mark, copy, release.
+  std::string out;
+  buf_mark_t mark;
+  PL_mark_string_buffers(&mark);
   char* s = nullptr;
   size_t len = 0;
-  if (PL_get_nchars(t, &len, &s, CVT_ATOM | CVT_STRING | CVT_NUMBER | CVT_LIST | REP_UTF8 | BUF_STACK)) return {s, len};
-  return {};
+  if (PL_get_nchars(t, &len, &s, flags | REP_UTF8 | BUF_STACK)) out.assign(s, len);
+  PL_release_string_buffers_from_mark(mark);
+  return out;
 }
+
+std::string textOf(term_t t) { return textOf(t, CVT_ATOM | CVT_STRING | CVT_NUMBER | CVT_LIST); }
 
 void registerForeignPredicates() {
   struct Entry {

@@ -69,10 +69,7 @@ std::string exceptionMessage(term_t exception) {
     PL_cut_query(q);
   }
   PL_discard_foreign_frame(fid);
-  if (out.empty()) {
-    char* s = nullptr;
-    if (PL_get_chars(exception, &s, CVT_WRITEQ | BUF_STACK | REP_UTF8)) out = s;
-  }
+  if (out.empty()) out = textOf(exception, CVT_WRITEQ);
   return out;
 }
 

@@ -278,11 +278,7 @@ struct Reasoner::Impl {
         if (atoms[i] == v) d.value = static_cast<int>(i);
       if (d.value < 0) return false;
       if (!PL_get_arg(3, head, arg) || !PL_get_integer(arg, &d.line)) return false;
-      if (why && d.line > 0 && PL_get_arg(4, head, arg)) {
-        char* text = nullptr;
-        size_t len = 0;
-        if (PL_get_nchars(arg, &len, &text, CVT_WRITEQ | BUF_STACK | REP_UTF8)) d.bindings.assign(text, len);
-      }
+      if (why && d.line > 0 && PL_get_arg(4, head, arg)) d.bindings = prolog::textOf(arg, CVT_WRITEQ);
       out.push_back(std::move(d));
     }
     return PL_get_nil(list);

@@ -327,6 +327,19 @@ TEST(Evaluation, NoRulesLoadedIsATypedError) {
   }
 }
 
+TEST(Evaluation, ManyExplainedCyclesAndQueriesDoNotExhaustPrologsStringBuffers) {
+  // Text read back from Prolog outside a foreign predicate must not stay on SWI-Prolog's
+  // buffer stack: 9.0.4 aborts the process with "Too many stacked strings" after ~10^5 of them.
+  Reasoner reasoner(PrologEnvironment::runtime());
+  ASSERT_TRUE(reasoner.load(kShipped / "context.pl").ok);
+  auto s = exampleSnapshot();
+  for (int i = 0; i < 200000; ++i) {
+    auto d = reasoner.evaluate(s, {true, true, true});
+    ASSERT_FALSE(d.find("max_speed")->bindings.empty());
+  }
+  for (int i = 0; i < 50000; ++i) ASSERT_EQ(ask(s, "now(T)"), Strings{"T = 312.0"});
+}
+
 // ---- concurrency ----------------------------------------------------------------------------
 
 TEST(Concurrency, TwoThreadsQueryWhileAThirdReloads) {
