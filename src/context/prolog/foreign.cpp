@@ -63,8 +63,8 @@ const ContextSnapshot* snapshotOrRaise() {
 }
 
 bool getNumber(term_t t, double& out) {
+  if (PL_get_float(t, &out)) return true;  // floats and integers; the checks below only on failure
   if (PL_is_variable(t)) return PL_instantiation_error(t);
-  if (PL_is_number(t) && PL_get_float(t, &out)) return true;
   return PL_type_error("number", t);
 }
 
@@ -120,7 +120,10 @@ bool getPos(term_t t, const ContextSnapshot& s, double& x, double& y) {
 }
 
 bool unifyPos(term_t t, double x, double y) {
-  return PL_unify_term(t, PL_FUNCTOR, atoms().pos2, PL_FLOAT, x, PL_FLOAT, y);
+  // Cheaper than the varargs PL_unify_term: put two floats, build pos/2, unify once.
+  term_t xy = PL_new_term_refs(3);
+  return PL_put_float(xy, x) && PL_put_float(xy + 1, y) && PL_cons_functor_v(xy + 2, atoms().pos2, xy) &&
+         PL_unify(t, xy + 2);
 }
 
 bool getId(term_t t, int& id) {
