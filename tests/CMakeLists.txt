@@ -7,6 +7,7 @@ function(ctxsar_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINKS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LINKS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/
   target_compile_definitions(${name} PRIVATE
     CTXSAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CTXSAR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"

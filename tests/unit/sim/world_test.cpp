@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include "support/expect_error.hpp"
 #include <unistd.h>
 
 #include <ctxsar/core/error.hpp>
@@ -20,20 +22,8 @@ namespace {
 const fs::path kWorlds = fs::path(CTXSAR_TEST_DATA_DIR) / "worlds";
 const fs::path kDepot = fs::path(CTXSAR_CONFORMANCE_DIR) / "nav2" / "bringup_maps";
 
-template <typename F>
-InputError inputError(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return InputError("", 0, "none");
-}
-
-bool contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
-}
+using ctxsar::testing::contains;
+using ctxsar::testing::inputError;
 
 int count(const World& w, std::int8_t value) {
   int n = 0;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "support/expect_error.hpp"
+
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/world/apriori_map.hpp>
 #include <filesystem>
@@ -18,20 +20,8 @@ namespace {
 const fs::path kMaps = fs::path(CTXSAR_TEST_DATA_DIR) / "maps";
 const fs::path kExample = fs::path(CTXSAR_SOURCE_DIR) / "maps" / "example" / "apriori.yaml";
 
-template <typename F>
-InputError inputError(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return InputError("", 0, "none");
-}
-
-bool contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
-}
+using ctxsar::testing::contains;
+using ctxsar::testing::inputError;
 
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "support/expect_error.hpp"
+
 #include <algorithm>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/world/nav2_map.hpp>
@@ -29,20 +31,8 @@ std::map<int, int> histogram(const OccupancyGrid& g) {
 }
 
 /// Runs f, expects an InputError, and returns it.
-template <typename F>
-InputError inputError(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return InputError("", 0, "none");
-}
-
-bool contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
-}
+using ctxsar::testing::contains;
+using ctxsar::testing::inputError;
 
 // nav2_map_server/test/unit/test_map_io.cpp, row-major from the lower-left pixel.
 const std::vector<int> kTestMapCells = {0,   0,   0,   0,   0, 0, 0,   0,   0,   0,  //
