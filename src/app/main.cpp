@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   ctxsar::app::Runner run;
   ctxsar::app::registerRulesCommands(app, run);
   ctxsar::app::registerStatsCommand(app, run);
+  ctxsar::app::registerRunCommand(app, run);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,107 @@
+#pragma once
+/// @file
+/// A whole search-and-rescue mission: the S loop (simulator, mapper, scan matcher, elevation
+/// mapper, explorer, victim manager, navigator) at 10 Hz and the context loop (snapshot → R →
+/// Tc/d) at 1 Hz of simulated time, recorded to an output folder (docs/mission.md).
+
+#include <ctxsar/context/decisions.hpp>
+#include <ctxsar/context/prolog_runtime.hpp>
+#include <ctxsar/context/snapshot.hpp>
+#include <ctxsar/mission/live_context_source.hpp>
+#include <ctxsar/mission/module_params.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace ctxsar::mission {
+
+struct MissionOptions {
+  std::filesystem::path world_dir;   ///< holds world.yaml (its apriori.yaml is the robot's map)
+  std::filesystem::path rules_file;  ///< a rule file (prolog/rules/context.pl, context_free.pl)
+  double duration_s = 900.0;         ///< simulated seconds
+  std::uint64_t seed = 1;            ///< seeds the simulator and the navigator
+  double s_step_s = 0.1;             ///< the S loop's period (the simulator's dt)
+  double context_period_s = 1.0;     ///< the context loop's period, simulated seconds
+  /// 0: as fast as possible, the context loop stepped in simulated time (deterministic). Other
+  /// values are not implemented yet (run() throws ctxsar::InputError).
+  double realtime = 0.0;
+  std::filesystem::path out_dir;     ///< empty: nothing is written
+  /// Throws ctxsar::InputError naming the first bad field.
+  void validate() const;
+};
+
+/// What one context cycle saw, decided, and what the modules run with afterwards.
+struct CycleRecord {
+  context::SnapshotPtr snapshot;
+  context::Decisions decisions;
+  bool ok = true;      ///< false: the cycle failed and the previous decisions stayed in force
+  std::string error;
+  ModuleParams applied;  ///< read back from the modules once the decisions were applied
+};
+
+/// The outcome of run().
+struct MissionSummary {
+  std::uint64_t seed = 0;
+  std::string rules;
+  std::string world;
+  double duration_s = 0.0;
+  double end_time_s = 0.0;  ///< when the loop stopped (duration, or the robot's end)
+  /// Known area of the robot's map (m²) at the checkpoints 300, 600, 900 s that the mission
+  /// reached or outlived (a dead robot's map stays as it was).
+  std::map<int, double> explored_m2;
+  double explored_final_m2 = 0.0;
+  std::size_t victims_photographed = 0;
+  std::size_t victims_confirmed = 0;
+  std::size_t photos_taken = 0;
+  double time_to_live_s = 0.0;  ///< the onset of the fatal hazard, or end_time_s if it survived
+  bool alive = true;
+  std::string fate;  ///< "alive", "fell_in_hole", "rolled_over", "stall_timeout"
+  bool stalled = false;  ///< the mission ended in an unsolvable stall
+  std::size_t stalls = 0;
+  double distance_m = 0.0;
+  double battery = 1.0;
+  std::size_t cycles = 0;
+  std::size_t failed_cycles = 0;
+  /// One JSON object (the shape of summary.json).
+  std::string toJson() const;
+};
+
+/// One mission. Owned by the thread that calls run().
+class Mission {
+ public:
+  /// Loads the world, its a priori map and the rules. Throws ctxsar::InputError for a missing
+  /// or bad world, or a rule file that does not load (the message lists file:line
+  /// diagnostics). The runtime must outlive the mission.
+  Mission(const context::PrologRuntime& runtime, MissionOptions options);
+  ~Mission();
+  Mission(const Mission&) = delete;
+  Mission& operator=(const Mission&) = delete;
+
+  /// Called after every context cycle, on run()'s thread.
+  void onCycle(std::function<void(const CycleRecord&)> callback);
+
+  /// Runs the mission to its end and writes snapshots.jsonl and summary.json to out_dir (each
+  /// line flushed as written). Call once. Throws ctxsar::InputError when out_dir cannot be
+  /// written.
+  MissionSummary run();
+
+  /// The latest snapshot (a snapshot at time 0 before run()).
+  const LiveContextSource& contextSource() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One line of snapshots.jsonl: {"snapshot": ..., "decisions": ...}, the decisions in the shape
+/// of `ctxsar rules eval --json`.
+std::string cycleRecordJson(const context::ContextSnapshot& snapshot,
+                            const context::Decisions& decisions);
+
+}  // namespace ctxsar::mission

@@ -1,0 +1,10 @@
+# The mission: the S loop and the context loop over the simulator (docs/mission.md).
+ctxsar_library(mission
+  SOURCES
+    snapshot_builder.cpp
+    live_context_source.cpp
+    module_params.cpp
+    victim_manager.cpp
+    mission.cpp
+  PUBLIC_LINKS ctxsar::context ctxsar::robot ctxsar::sim ctxsar::world ctxsar::core
+  PRIVATE_LINKS nlohmann_json::nlohmann_json)

@@ -1,0 +1,465 @@
+#include <ctxsar/context/reasoner.hpp>
+#include <ctxsar/context/snapshot_json.hpp>
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/mission/mission.hpp>
+#include <ctxsar/mission/snapshot_builder.hpp>
+#include <ctxsar/mission/victim_manager.hpp>
+#include <ctxsar/robot/ompl_planner.hpp>
+#include <ctxsar/sim/simulator.hpp>
+#include <ctxsar/sim/world.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <utility>
+
+namespace ctxsar::mission {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+constexpr int kCheckpoints[] = {300, 600, 900};
+/// Frontiers put in a snapshot (and so asked invalidate_frontier): the nearest ones by path.
+constexpr std::size_t kMaxSnapshotFrontiers = 100;
+/// Critical cells listed in a snapshot around the robot (m).
+constexpr double kCriticalNearRobotM = 10.0;
+/// The robot's grid (m): 0.2 m keeps the planners' clearance fields at a million cells on a
+/// 200 m arena (at 0.1 m each plan's distance transform dominated the mission's time).
+constexpr double kMapResolutionM = 0.2;
+/// A comm point this close counts as reached (m).
+constexpr double kCommReachedM = 1.0;
+
+std::string fateName(sim::Fate f) {
+  switch (f) {
+    case sim::Fate::kAlive: return "alive";
+    case sim::Fate::kFellInHole: return "fell_in_hole";
+    case sim::Fate::kRolledOver: return "rolled_over";
+    case sim::Fate::kStallTimeout: return "stall_timeout";
+  }
+  return "unknown";
+}
+
+json decisionJson(const context::Decisions& ds, const context::Decision& d) {
+  const auto& v = ds.value(d);
+  json j;
+  j["value"] = v.symbol;
+  j["numeric"] = v.numeric ? json(*v.numeric) : json(nullptr);
+  if (!v.unit.empty()) j["unit"] = v.unit;
+  j["rule"] = ds.ruleOf(d);
+  j["module"] = ds.spec(d).module;
+  return j;
+}
+
+json decisionsJson(const context::Decisions& ds) {
+  json out = json::object();  // schema order, as `rules eval --json`
+  for (const auto& d : ds.params) out[ds.spec(d).name] = decisionJson(ds, d);
+  for (int p : ds.schema->frontierParams()) {
+    const auto& spec = ds.schema->at(p);
+    json j = decisionJson(ds, context::Decision{p, spec.default_index, 0, {}});
+    j["frontiers"] = json::array();
+    for (const auto& f : ds.frontiers)
+      for (const auto& d : f.decisions)
+        if (d.param == p) {
+          json fj = decisionJson(ds, d);
+          fj["id"] = f.frontier_id;
+          j["frontiers"].push_back(fj);
+        }
+    out[spec.name] = j;
+  }
+  return out;
+}
+
+bool sameNav(const robot::NavigatorParams& a, const robot::NavigatorParams& b) {
+  return a.motion_planner == b.motion_planner && a.max_speed_mps == b.max_speed_mps && a.max_jog_radps == b.max_jog_radps;
+}
+
+}  // namespace
+
+std::string cycleRecordJson(const context::ContextSnapshot& snapshot, const context::Decisions& decisions) {
+  json line;
+  line["snapshot"] = json::parse(context::toJson(snapshot));
+  line["decisions"] = decisionsJson(decisions);
+  return line.dump();
+}
+
+void MissionOptions::validate() const {
+  auto bad = [](const std::string& what) { throw InputError("", 0, what); };
+  if (!(duration_s > 0.0) || !std::isfinite(duration_s)) bad("duration must be a positive number of seconds");
+  if (!(s_step_s >= 0.01 && s_step_s <= 0.2)) bad("the S step must be in [0.01, 0.2] s");
+  if (!(context_period_s >= s_step_s) || !std::isfinite(context_period_s)) bad("the context period must be at least one S step");
+  if (!(realtime >= 0.0) || !std::isfinite(realtime)) bad("--realtime must be >= 0");
+  if (realtime != 0.0) bad("--realtime " + std::to_string(realtime) + ": only --realtime 0 (simulated time, deterministic) is implemented");
+}
+
+std::string MissionSummary::toJson() const {
+  json j;
+  j["seed"] = seed;
+  j["rules"] = rules;
+  j["world"] = world;
+  j["duration_s"] = duration_s;
+  j["end_time_s"] = end_time_s;
+  json e = json::object();
+  for (const auto& [t, a] : explored_m2) e[std::to_string(t)] = a;
+  j["explored_m2"] = e;
+  j["explored_final_m2"] = explored_final_m2;
+  j["victims_photographed"] = victims_photographed;
+  j["victims_confirmed"] = victims_confirmed;
+  j["photos_taken"] = photos_taken;
+  j["time_to_live_s"] = time_to_live_s;
+  j["alive"] = alive;
+  j["fate"] = fate;
+  j["stalled"] = stalled;
+  j["stalls"] = stalls;
+  j["distance_m"] = distance_m;
+  j["battery"] = battery;
+  j["cycles"] = cycles;
+  j["failed_cycles"] = failed_cycles;
+  return j.dump(2);
+}
+
+struct Mission::Impl {
+  enum class GoalKind { None, Frontier, Victim, Comm };
+
+  Impl(const context::PrologRuntime& rt, MissionOptions o) : runtime(rt), opt(std::move(o)), reasoner(rt) {}
+
+  const context::PrologRuntime& runtime;
+  MissionOptions opt;
+  std::optional<sim::World> world;
+  std::shared_ptr<const world::AprioriMap> apriori;
+  context::Reasoner reasoner;
+  std::unique_ptr<sim::Simulator> sim;
+  std::unique_ptr<robot::OccupancyMapper> mapper;
+  robot::ScanMatcher matcher;
+  robot::ElevationMapper elevation;
+  std::unique_ptr<robot::FrontierExplorer> explorer;
+  std::unique_ptr<robot::Navigator> nav;
+  VictimManager victims;
+  std::unique_ptr<SnapshotBuilder> builder;
+  std::unique_ptr<LiveContextSource> source;
+  std::function<void(const CycleRecord&)> on_cycle;
+  bool ran = false;
+
+  context::Decisions in_force;  ///< the decisions the modules run with
+  bool go_to_comm = false;
+  robot::Pose2D pose;           ///< the robot's estimate
+  GoalKind goal_kind = GoalKind::None;
+  std::optional<robot::Waypoint> goal;
+  robot::FrontierId goal_frontier = 0;
+  bool explore_now = true;
+
+  void load();
+  void apply(const context::Decisions& d);
+  ModuleParams readBack() const;
+  void perceive(const sim::StepOutput& out);
+  robot::VelocityCommand control(double t_s, bool explore_tick);
+  void setGoal(GoalKind kind, const robot::Waypoint& w);
+  context::SnapshotPtr snapshot(double t_s);
+  robot::Waypoint toEstimate(double x, double y) const {
+    const robot::Pose2D in_robot = robot::compose(robot::inverse(sim->truePose()), {x, y, 0.0});
+    const robot::Pose2D p = robot::compose(pose, in_robot);
+    return {p.x_m, p.y_m};
+  }
+};
+
+void Mission::Impl::load() {
+  opt.validate();
+  const fs::path yaml = opt.world_dir / "world.yaml";
+  if (!fs::is_regular_file(yaml)) throw InputError(opt.world_dir.string(), 0, "no world.yaml in this folder (expected a world, e.g. maps/german_open_2008)");
+  world = sim::World::load(yaml);
+  if (world->aprioriPath().empty()) throw InputError(yaml.string(), 0, "the world names no a priori map (key `apriori`)");
+  apriori = std::make_shared<const world::AprioriMap>(world::AprioriMap::load(world->aprioriPath()));
+  if (!fs::is_regular_file(opt.rules_file)) throw InputError(opt.rules_file.string(), 0, "no such rule file");
+  const context::LoadResult loaded = reasoner.load(opt.rules_file);
+  if (!loaded.ok) {
+    std::string msg = "the rule file does not load:";
+    for (const auto& d : loaded.diagnostics) msg += "\n  " + d.format();
+    throw InputError(opt.rules_file.string(), 0, msg);
+  }
+  robot::seedOmplProcessOnce(static_cast<std::uint32_t>(opt.seed));
+
+  sim::SimOptions so;
+  so.dt_s = opt.s_step_s;
+  sim = std::make_unique<sim::Simulator>(*world, so, opt.seed);
+
+  const auto& g = world->geometry();
+  robot::OccupancyMapperOptions mo;
+  mo.resolution_m = kMapResolutionM;
+  const double margin = 2.0;
+  mo.origin_x_m = g.origin_x_m - margin;
+  mo.origin_y_m = g.origin_y_m - margin;
+  mo.size_x_m = g.width * g.resolution_m + 2 * margin;
+  mo.size_y_m = g.height * g.resolution_m + 2 * margin;
+  mapper = std::make_unique<robot::OccupancyMapper>(mo);
+  explorer = std::make_unique<robot::FrontierExplorer>(robot::FrontierExplorerOptions{}, robot::aprioriTerms(*apriori));
+  explorer->setInvalidator([this](const robot::Frontier& f) {
+    // Answered from the last context cycle (never Prolog inside the S step): false if not asked.
+    const auto* d = in_force.frontierDecision(static_cast<int>(f.id), "invalidate_frontier");
+    return d && in_force.value(*d).symbol == "true";
+  });
+  robot::NavigatorOptions no;
+  no.seed = opt.seed;
+  nav = std::make_unique<robot::Navigator>(no);
+
+  const auto& s = world->start();
+  pose = {s.x_m, s.y_m, s.yaw_rad};
+  builder = std::make_unique<SnapshotBuilder>(apriori, fs::absolute(world->aprioriPath()).lexically_normal().string());
+  in_force = reasoner.current();
+  apply(in_force);
+  source = std::make_unique<LiveContextSource>(snapshot(0.0));
+}
+
+void Mission::Impl::apply(const context::Decisions& d) {
+  const ModuleParams p = moduleParams(d);
+  if (!sameNav(p.navigator, nav->params())) nav->setParams(p.navigator);
+  mapper->setParams(p.mapper);
+  matcher.setParams(p.scan_matcher);
+  elevation.setParams(p.elevation);
+  explorer->setParams(p.explorer);
+  victims.setParams(p.victims);
+  go_to_comm = p.go_to_comm;
+  in_force = d;
+}
+
+ModuleParams Mission::Impl::readBack() const {
+  ModuleParams p;
+  p.navigator = nav->params();
+  p.mapper = mapper->params();
+  p.scan_matcher = matcher.params();
+  p.elevation = elevation.params();
+  p.explorer = explorer->params();
+  p.victims = victims.params();
+  p.go_to_comm = go_to_comm;
+  return p;
+}
+
+void Mission::Impl::perceive(const sim::StepOutput& out) {
+  if (out.scan.ranges_m.empty()) return;  // the mission ended
+  pose = matcher.update(out.scan, sim->odometryPose()).pose;
+  mapper->integrate(out.scan, pose);
+  // The simulator hands the tilted sweep and detections in its own (true) frame; re-express
+  // them through the sensor's frame in the robot's estimated frame, as a robot would.
+  robot::TiltedScanCloud cloud;
+  const robot::Waypoint o = toEstimate(out.tilted.sensor_origin.x_m, out.tilted.sensor_origin.y_m);
+  cloud.sensor_origin = {o.x_m, o.y_m, out.tilted.sensor_origin.z_m};
+  cloud.hits.reserve(out.tilted.hits.size());
+  for (const auto& h : out.tilted.hits) {
+    const robot::Waypoint w = toEstimate(h.x_m, h.y_m);
+    cloud.hits.push_back({w.x_m, w.y_m, h.z_m});
+  }
+  for (const auto& h : out.tilted.no_returns) {
+    const robot::Waypoint w = toEstimate(h.x_m, h.y_m);
+    cloud.no_returns.push_back({w.x_m, w.y_m, h.z_m});
+  }
+  if (elevation.integrate(cloud)) elevation.detectAhead(pose, out.tilted.sensor_origin.z_m);
+  if (out.victim_sensor_ran && !out.detections.empty()) {
+    std::vector<sim::VictimDetection> ds = out.detections;
+    for (auto& d : ds) {
+      const robot::Waypoint w = toEstimate(d.x_m, d.y_m);
+      d.x_m = w.x_m;
+      d.y_m = w.y_m;
+    }
+    victims.addDetections(ds);
+  }
+}
+
+void Mission::Impl::setGoal(GoalKind kind, const robot::Waypoint& w) {
+  if (goal_kind == kind && goal && std::hypot(goal->x_m - w.x_m, goal->y_m - w.y_m) < 1e-9) return;
+  goal_kind = kind;
+  goal = w;
+  nav->setGoal(w);
+}
+
+robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
+  const robot::NavStatus last = nav->lastOutput().status;
+  const bool failed = last == robot::NavStatus::PlanFailed;
+  const bool reached = last == robot::NavStatus::GoalReached;
+  const auto vm_goal = victims.update(t_s, pose, goal_kind == GoalKind::Victim && failed,
+                                      [this](int id) { return sim->takePhoto(id); });
+  bool comm = false;
+  if (go_to_comm && !apriori->commPoints().empty()) {
+    const auto& cps = apriori->commPoints();
+    const auto best = std::min_element(cps.begin(), cps.end(), [&](const auto& a, const auto& b) {
+      return std::hypot(a.x_m - pose.x_m, a.y_m - pose.y_m) < std::hypot(b.x_m - pose.x_m, b.y_m - pose.y_m);
+    });
+    comm = true;
+    if (std::hypot(best->x_m - pose.x_m, best->y_m - pose.y_m) > kCommReachedM) {
+      setGoal(GoalKind::Comm, {best->x_m, best->y_m});
+    } else if (goal_kind == GoalKind::Comm) {
+      nav->cancel();
+      goal.reset();
+    }
+  }
+  if (!comm && vm_goal) {
+    setGoal(GoalKind::Victim, *vm_goal);
+  } else if (!comm) {
+    if (goal_kind != GoalKind::Frontier) {  // back from a victim or the comm point
+      if (goal_kind != GoalKind::None) nav->cancel();
+      goal_kind = GoalKind::None;
+      goal.reset();
+      explore_now = true;
+    }
+    if (goal_kind == GoalKind::Frontier && failed) {
+      explorer->blacklist(goal_frontier);
+      explore_now = true;
+    }
+    if (goal_kind == GoalKind::Frontier && reached) {
+      // Reached and still a frontier (e.g. behind the robot, in the laser's blind sector):
+      // never chosen again, so the explorer moves on.
+      explorer->blacklist(goal_frontier);
+      explore_now = true;
+    }
+    if (explore_tick || explore_now) {
+      const bool explore_now_forced = explore_now;
+      const auto& r = explorer->update(mapper->grid(), pose.x_m, pose.y_m);
+      explore_now = false;
+      // Hysteresis: keep driving to the frontier chosen before while it is still there (every
+      // new goal is a new plan); a new weighting applies to the next choice.
+      const bool keep = goal_kind == GoalKind::Frontier && !explore_now_forced &&
+                        std::any_of(r.frontiers.begin(), r.frontiers.end(), [&](const robot::Frontier& f) {
+                          return f.id == goal_frontier && !f.invalidated && !f.blacklisted;
+                        });
+      if (!keep && explorer->params().expl_enabled && r.goal) {
+        const robot::Frontier& f = r.frontiers[*r.goal];
+        goal_frontier = f.id;
+        setGoal(GoalKind::Frontier, {f.goal_x_m, f.goal_y_m});
+      }
+    }
+  }
+  robot::CriticalQuery critical = [this](double x, double y) { return elevation.isCritical(x, y); };
+  return nav->update(pose, t_s, mapper->grid(), critical).command;
+}
+
+context::SnapshotPtr Mission::Impl::snapshot(double t_s) {
+  SInputs in;
+  in.time_s = t_s;
+  in.robot_pose = {pose.x_m, pose.y_m, pose.yaw_rad};
+  in.battery_level = sim->battery();
+  for (const auto& w : nav->remainingPath()) in.plan.push_back({w.x_m, w.y_m});
+  in.detections = victims.detections();
+  in.current_victim = victims.currentVictim();
+  const auto& e = elevation.detections();
+  in.elevation = {e.small_ramp, e.big_ramp, e.hole_ahead};
+  std::vector<const robot::Frontier*> fs;
+  for (const auto& f : explorer->result().frontiers)
+    if (!f.blacklisted) fs.push_back(&f);
+  if (fs.size() > kMaxSnapshotFrontiers) {
+    std::stable_sort(fs.begin(), fs.end(), [](auto* a, auto* b) { return a->path_distance_m < b->path_distance_m; });
+    fs.resize(kMaxSnapshotFrontiers);
+    std::sort(fs.begin(), fs.end(), [](auto* a, auto* b) { return a->id < b->id; });
+  }
+  std::set<std::pair<double, double>> critical;
+  for (const auto& c : elevation.criticalNear(pose.x_m, pose.y_m, kCriticalNearRobotM)) critical.insert(c);
+  for (const auto* f : fs) {
+    in.frontiers.push_back({static_cast<int>(f->id), {f->centroid_x_m, f->centroid_y_m}});
+    for (const auto& c : elevation.criticalNear(f->centroid_x_m, f->centroid_y_m, context::kCriticalRadiusM))
+      critical.insert(c);
+  }
+  for (const auto& [x, y] : critical) in.critical.push_back({x, y});
+  return builder->build(in);
+}
+
+Mission::Mission(const context::PrologRuntime& runtime, MissionOptions options)
+    : impl_(std::make_unique<Impl>(runtime, std::move(options))) {
+  impl_->load();
+}
+
+Mission::~Mission() = default;
+
+void Mission::onCycle(std::function<void(const CycleRecord&)> callback) { impl_->on_cycle = std::move(callback); }
+
+const LiveContextSource& Mission::contextSource() const { return *impl_->source; }
+
+MissionSummary Mission::run() {
+  Impl& m = *impl_;
+  if (m.ran) throw LogicError("Mission::run: a mission runs once");
+  m.ran = true;
+  std::ofstream jsonl;
+  if (!m.opt.out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(m.opt.out_dir, ec);
+    jsonl.open(m.opt.out_dir / "snapshots.jsonl", std::ios::trunc);
+    if (ec || !jsonl) throw InputError(m.opt.out_dir.string(), 0, "cannot write the output folder");
+  }
+
+  MissionSummary sum;
+  sum.seed = m.opt.seed;
+  sum.rules = m.opt.rules_file.string();
+  sum.world = m.opt.world_dir.string();
+  sum.duration_s = m.opt.duration_s;
+
+  const double dt = m.opt.s_step_s;
+  const long steps = std::lround(m.opt.duration_s / dt);
+  const long cycle_every = std::max(1L, std::lround(m.opt.context_period_s / dt));
+  std::optional<CycleRecord> pending;
+  robot::VelocityCommand cmd;
+  double t = 0.0;
+  long k = 0;
+  for (;; ++k) {
+    if (k > 0) {
+      if (pending) {  // decisions of the snapshot at t - dt take effect now
+        m.apply(pending->decisions);
+        pending->applied = m.readBack();
+        if (m.on_cycle) m.on_cycle(*pending);
+        pending.reset();
+      }
+      const sim::StepOutput& out = m.sim->step({cmd.v_mps, cmd.omega_radps});
+      // The simulator's clock accumulates dt; the mission's is k / steps-per-second, exact at
+      // every whole second (the context cycles' times).
+      t = static_cast<double>(k) * dt;
+      if (std::abs(1.0 / dt - std::round(1.0 / dt)) < 1e-9) t = static_cast<double>(k) / std::round(1.0 / dt);
+      (void)out.time_s;
+      m.perceive(out);
+      for (int c : kCheckpoints)
+        if (k == std::lround(c / dt)) sum.explored_m2[c] = m.mapper->knownAreaM2();
+    }
+    const bool alive = m.sim->alive();
+    const bool cycle_now = k % cycle_every == 0;
+    if (alive) cmd = m.control(t, cycle_now);
+    m.builder->observeStall(t, m.nav->lastOutput().status == robot::NavStatus::Stalled);
+    if (cycle_now || !alive || k >= steps) {
+      context::SnapshotPtr snap = m.snapshot(t);
+      m.source->publish(snap);
+      const context::CycleResult r = m.reasoner.cycle(*snap, context::EvalOptions{false, true, true});
+      ++sum.cycles;
+      if (!r.ok) ++sum.failed_cycles;
+      if (jsonl.is_open()) jsonl << cycleRecordJson(*snap, r.decisions) << std::endl;  // flushed per line
+      pending = CycleRecord{snap, r.decisions, r.ok, r.error, {}};
+    }
+    if (!alive || k >= steps) break;
+  }
+  if (pending) {
+    m.apply(pending->decisions);
+    pending->applied = m.readBack();
+    if (m.on_cycle) m.on_cycle(*pending);
+  }
+
+  sum.end_time_s = t;
+  sum.explored_final_m2 = m.mapper->knownAreaM2();
+  for (int c : kCheckpoints)
+    if (c <= m.opt.duration_s + 1e-9 && !sum.explored_m2.contains(c)) sum.explored_m2[c] = sum.explored_final_m2;
+  sum.victims_photographed = m.victims.victimsPhotographed();
+  sum.victims_confirmed = m.victims.confirmedCount();
+  sum.photos_taken = m.victims.photosTaken();
+  sum.alive = m.sim->alive();
+  sum.fate = fateName(m.sim->fate());
+  sum.time_to_live_s = m.sim->timeToLive().value_or(t);
+  sum.stalled = m.sim->fate() == sim::Fate::kStallTimeout;
+  sum.stalls = m.sim->stalls().size();
+  sum.distance_m = m.sim->distanceTravelled();
+  sum.battery = m.sim->battery();
+  if (!m.opt.out_dir.empty()) {
+    std::ofstream s(m.opt.out_dir / "summary.json", std::ios::trunc);
+    s << sum.toJson() << "\n";
+    s.flush();
+    if (!s) throw InputError((m.opt.out_dir / "summary.json").string(), 0, "cannot write the summary");
+  }
+  return sum;
+}
+
+}  // namespace ctxsar::mission
