@@ -18,6 +18,7 @@
 */
 :- module(ctxsar_rules,
           [ load_rule_file/3,          % +File, -Module, -Diagnostics
+            load_rule_file/4,          % +File, +Options, -Module, -Diagnostics
             drop_rule_module/1,        % +Module
             cycle/3,                   % +Module, +Why, -Decisions
             frontier_cycle/4,          % +Module, +Why, +FrontierIds, -Decisions
@@ -133,6 +134,15 @@ allowed_library(pairs).
 %   diag(Severity, Line, Message) sorted by line, Severity error or warning, Message a string.
 %   The caller must use Module only when no diagnostic is an error, and must drop it otherwise.
 load_rule_file(File, M, Diags) :-
+    load_rule_file(File, [], M, Diags).
+
+%!  load_rule_file(+File, +Options, -Module, -Diagnostics) is det.
+%   As load_rule_file/3. Options: trusted(true) lifts the restrictions on what rules may call
+%   (library(sandbox), blocking and state-changing calls): for rule files whose author is
+%   trusted like the robot's own code. The file is still read term by term, and its directives
+%   are still limited to the allow-list: trusting a file never executes it while loading.
+load_rule_file(File, Options, M, Diags) :-
+    (   memberchk(trusted(true), Options) -> Trusted = true ; Trusted = false ),
     new_rule_module(File, M),
     catch(( read_file_to_codes(File, Codes0, []),
             bang_equal(Codes0, Codes),
@@ -142,7 +152,7 @@ load_rule_file(File, M, Diags) :-
                 close(S)) ),
           E,
           ( message_string(E, Msg), Items = [item(0, error(Msg))] )),
-    compile_items(Items, M, Diags0),
+    compile_items(Items, M, Trusted, Diags0),
     msort(Diags0, Sorted),
     maplist(diag_of, Sorted, Diags).
 
@@ -244,10 +254,10 @@ message_to_codes(E, Msg) :-
 		 *           COMPILING          *
 		 *******************************/
 
-%   compile_items(+Items, +M, -Diags)
+%   compile_items(+Items, +M, +Trusted, -Diags)
 %   Items in file order. Rules are collected first, helpers asserted first (so that the
 %   undefined-predicate check sees all of them), then rules asserted in file order.
-compile_items(Items, M, Diags) :-
+compile_items(Items, M, Trusted, Diags) :-
     foldl(classify(M), Items, s([], [], []), s(RulesR, HelpersR, Diags0)),
     reverse(RulesR, Rules),
     reverse(HelpersR, Helpers),
@@ -263,7 +273,10 @@ compile_items(Items, M, Diags) :-
     ),
     generate_cycle(M, Helpers),
     helper_diags(M, Helpers, HelperDiags),
-    safety_diags(M, Rules, Helpers, SafetyDiags),
+    (   Trusted == true
+    ->  SafetyDiags = []
+    ;   safety_diags(M, Rules, Helpers, SafetyDiags)
+    ),
     append([Diags0, RuleDiags, HelperDiags, SafetyDiags], Diags).
 
 classify(_, item(Line, error(Msg)), s(R, H, D), s(R, H, [d(Line, error, Msg)|D])) :- !.

@@ -21,11 +21,22 @@ using context::Decisions;
 
 struct LintArgs {
   std::vector<std::string> files;
+  bool trusted = false;
 };
 struct EvalArgs {
   std::string rules, snapshot;
-  bool json = false, why = false;
+  bool json = false, why = false, trusted = false;
 };
+
+context::ReasonerOptions reasonerOptions(bool trusted) {
+  context::ReasonerOptions o;
+  o.trusted_rules = trusted;
+  return o;
+}
+
+constexpr const char* kTrustedHelp =
+    "lift the restrictions on what rules may call (halt, shell, files, sockets, blocking or "
+    "state-changing calls): only for rule files trusted like the robot's own code";
 struct TestArgs {
   std::vector<std::string> files;
 };
@@ -36,7 +47,7 @@ void printDiagnostics(const context::LoadResult& r) {
 
 int runLint(const LintArgs& args) {
   context::PrologRuntime runtime;
-  context::Reasoner reasoner(runtime);
+  context::Reasoner reasoner(runtime, reasonerOptions(args.trusted));
   int failed = 0;
   for (const auto& f : args.files) {
     if (!std::filesystem::exists(f)) {
@@ -77,7 +88,7 @@ std::string numericText(const context::ParamValue& v) {
 int runEval(const EvalArgs& args) {
   auto snapshot = context::loadSnapshotFile(args.snapshot, context::cachingMapLoader());
   context::PrologRuntime runtime;
-  context::Reasoner reasoner(runtime);
+  context::Reasoner reasoner(runtime, reasonerOptions(args.trusted));
   auto loaded = reasoner.load(args.rules);
   printDiagnostics(loaded);
   if (!loaded.ok) {
@@ -159,6 +170,7 @@ void registerRulesCommands(CLI::App& app, Runner& run) {
   auto lint = std::make_shared<LintArgs>();
   auto* l = rules->add_subcommand("lint", "Validate rule files: exit 1 with file:line messages on any error");
   l->add_option("FILE", lint->files, "rule files (.pl)")->required();
+  l->add_flag("--trusted", lint->trusted, kTrustedHelp);
   l->callback([&run, lint] { run = [lint] { return runLint(*lint); }; });
 
   auto eval = std::make_shared<EvalArgs>();
@@ -167,6 +179,7 @@ void registerRulesCommands(CLI::App& app, Runner& run) {
   e->add_option("--snapshot", eval->snapshot, "a snapshot JSON file (DESIGN §3.3)")->required();
   e->add_flag("--json", eval->json, "print one JSON object keyed by parameter name");
   e->add_flag("--why", eval->why, "show the bindings of each deciding rule's condition");
+  e->add_flag("--trusted", eval->trusted, kTrustedHelp);
   e->callback([&run, eval] { run = [eval] { return runEval(*eval); }; });
 
   auto test = std::make_shared<TestArgs>();

@@ -54,6 +54,11 @@ struct ReasonerOptions {
   std::uint64_t inference_limit = 200000;
   /// Wall-clock backstop of one cycle, seconds (a watchdog thread interrupts the query).
   double time_limit_s = 1.0;
+  /// Rules run restricted by default: a rule that could halt the process, run commands, write
+  /// files, open sockets, block or keep state between cycles is refused at load. true lifts
+  /// that for rule files trusted like the robot's own code (`--trusted` on the command line).
+  /// Loading still never executes a file, and directives stay limited to the allow-list.
+  bool trusted_rules = false;
 };
 
 struct EvalOptions {

@@ -177,7 +177,7 @@ struct Reasoner::Impl {
       if (p.domain.size() > 16) throw LogicError("schema: parameter " + p.name + " has more than 16 values");
     f_colon = PL_new_functor(PL_new_atom(":"), 2);
     p_bounded = PL_predicate("bounded_call", 3, "ctxsar_rules");
-    p_load = PL_predicate("load_rule_file", 3, "ctxsar_rules");
+    p_load = PL_predicate("load_rule_file", 4, "ctxsar_rules");
     p_drop = PL_predicate("drop_rule_module", 1, "ctxsar_rules");
     p_explain = PL_predicate("explain_cycle_error", 7, "ctxsar_rules");
     last_good = defaultDecisions(schema);
@@ -195,17 +195,24 @@ struct Reasoner::Impl {
   atom_t compile(const std::filesystem::path& file, std::vector<Diagnostic>& diags) const {
     runtime.ensureEngine();
     fid_t fid = PL_open_foreign_frame();
-    term_t a = PL_new_term_refs(3);
+    term_t a = PL_new_term_refs(4);  // load_rule_file(File, Options, Module, Diagnostics)
     std::string name = file.string();
-    PL_put_variable(a + 1);
+    PL_put_nil(a + 1);
+    if (options.trusted_rules) {
+      term_t opt = PL_new_term_ref();
+      PL_chars_to_term("trusted(true)", opt);
+      PL_cons_list(a + 1, opt, a + 1);
+    }
     PL_put_variable(a + 2);
+    PL_put_variable(a + 3);
+    term_t out_module = a + 2, out_diags = a + 3;
     atom_t module = 0;
     if (PL_unify_chars(a, PL_ATOM | REP_UTF8, name.size(), name.c_str())) {
       qid_t q = PL_open_query(nullptr, PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION, p_load, a);
       if (PL_next_solution(q)) {
-        PL_get_atom(a + 1, &module);
+        PL_get_atom(out_module, &module);
         if (module) PL_register_atom(module);
-        term_t list = PL_copy_term_ref(a + 2), head = PL_new_term_ref(), arg = PL_new_term_ref();
+        term_t list = PL_copy_term_ref(out_diags), head = PL_new_term_ref(), arg = PL_new_term_ref();
         while (PL_get_list(list, head, list)) {
           Diagnostic d;
           d.file = name;

@@ -289,6 +289,17 @@ TEST(Loading, ARuleThatKeepsStateIsRefused) {
   EXPECT_TRUE(found);
 }
 
+TEST(Loading, TrustedRulesLiftTheRestrictionsButNotTheDirectiveAllowList) {
+  ReasonerOptions trusted;
+  trusted.trusted_rules = true;
+  Reasoner reasoner(PrologEnvironment::runtime(), trusted);
+  EXPECT_TRUE(reasoner.lint(kRules / "stateful.pl").ok);
+  EXPECT_TRUE(reasoner.lint(kRules / "sleepy.pl").ok);
+  EXPECT_FALSE(reasoner.lint(kRules / "halt_directive.pl").ok);  // directives are never run
+  Reasoner restricted(PrologEnvironment::runtime());
+  EXPECT_FALSE(restricted.lint(kRules / "stateful.pl").ok);
+}
+
 TEST(Loading, ARuleThatSleepsIsRefused) {
   Reasoner reasoner(PrologEnvironment::runtime());
   auto r = reasoner.lint(kRules / "sleepy.pl");
