@@ -230,9 +230,12 @@ std::vector<std::string> PrologRuntime::query(const ContextSnapshot* snapshot, c
   std::string error;
   fid_t fid = PL_open_foreign_frame();
   term_t a = PL_new_term_refs(4);
-  PL_unify_chars(a, PL_STRING | REP_UTF8, goal.size(), goal.c_str());
-  PL_put_int64(a + 1, static_cast<std::int64_t>(std::max<std::size_t>(1, max_solutions)));
-  PL_put_uint64(a + 2, inference_limit);
+  if (!PL_unify_chars(a, PL_STRING | REP_UTF8, goal.size(), goal.c_str()) ||
+      !PL_put_int64(a + 1, static_cast<std::int64_t>(std::max<std::size_t>(1, max_solutions))) ||
+      !PL_put_uint64(a + 2, inference_limit)) {
+    PL_discard_foreign_frame(fid);
+    throw RuntimeError("out of Prolog stack while building the query");
+  }
   qid_t q = PL_open_query(nullptr, PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION, ask, a);
   if (PL_next_solution(q)) {
     term_t list = PL_copy_term_ref(a + 3), head = PL_new_term_ref();

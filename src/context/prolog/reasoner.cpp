@@ -138,7 +138,7 @@ struct Reasoner::Impl {
 
   // Atoms of the schema, for reading decisions back without string compares.
   std::vector<std::vector<atom_t>> value_atoms;  // per parameter, its domain's atoms in order
-  atom_t atom_true = 0, atom_false = 0, atom_error = 0, atom_warning = 0;
+  atom_t atom_warning = 0;
   atom_t atom_inferences = 0, atom_time = 0;
   functor_t f_fast_cycle = 0, f_fast_frontier_cycle = 0, f_code_cycle = 0, f_code_frontier_cycle = 0, f_colon = 0;
   atom_t atom_ctxsar_rules = 0;
@@ -162,9 +162,6 @@ struct Reasoner::Impl {
     value_atoms.resize(schema->params().size());
     for (std::size_t i = 0; i < schema->params().size(); ++i)
       for (const auto& v : schema->params()[i].domain) value_atoms[i].push_back(PL_new_atom(v.symbol.c_str()));
-    atom_true = PL_new_atom("true");
-    atom_false = PL_new_atom("false");
-    atom_error = PL_new_atom("error");
     atom_warning = PL_new_atom("warning");
     atom_inferences = PL_new_atom("inferences");
     atom_time = PL_new_atom("time");
@@ -197,33 +194,31 @@ struct Reasoner::Impl {
     fid_t fid = PL_open_foreign_frame();
     term_t a = PL_new_term_refs(4);  // load_rule_file(File, Options, Module, Diagnostics)
     std::string name = file.string();
-    PL_put_nil(a + 1);
+    bool built = PL_put_nil(a + 1) != 0;
     if (options.trusted_rules) {
       term_t opt = PL_new_term_ref();
-      PL_chars_to_term("trusted(true)", opt);
-      PL_cons_list(a + 1, opt, a + 1);
+      built = built && PL_chars_to_term("trusted(true)", opt) && PL_cons_list(a + 1, opt, a + 1);
     }
     PL_put_variable(a + 2);
     PL_put_variable(a + 3);
     term_t out_module = a + 2, out_diags = a + 3;
     atom_t module = 0;
-    if (PL_unify_chars(a, PL_ATOM | REP_UTF8, name.size(), name.c_str())) {
+    built = built && PL_unify_chars(a, PL_ATOM | REP_UTF8, name.size(), name.c_str());
+    if (!built) diags.push_back({Diagnostic::Severity::Error, name, 0, "out of Prolog stack while starting to load"});
+    if (built) {
       qid_t q = PL_open_query(nullptr, PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION, p_load, a);
       if (PL_next_solution(q)) {
-        PL_get_atom(out_module, &module);
-        if (module) PL_register_atom(module);
+        if (PL_get_atom(out_module, &module)) PL_register_atom(module);
         term_t list = PL_copy_term_ref(out_diags), head = PL_new_term_ref(), arg = PL_new_term_ref();
         while (PL_get_list(list, head, list)) {
           Diagnostic d;
           d.file = name;
           atom_t sev = 0;
-          PL_get_arg(1, head, arg);
-          PL_get_atom(arg, &sev);
-          d.severity = sev == atom_warning ? Diagnostic::Severity::Warning : Diagnostic::Severity::Error;
-          PL_get_arg(2, head, arg);
-          PL_get_integer(arg, &d.line);
-          PL_get_arg(3, head, arg);
-          d.message = prolog::textOf(arg);
+          // diag(Severity, Line, Message); a malformed one stays an error without a line.
+          if (PL_get_arg(1, head, arg) && PL_get_atom(arg, &sev) && sev == atom_warning)
+            d.severity = Diagnostic::Severity::Warning;
+          if (!PL_get_arg(2, head, arg) || !PL_get_integer(arg, &d.line)) d.line = 0;
+          if (PL_get_arg(3, head, arg)) d.message = prolog::textOf(arg);
           diags.push_back(std::move(d));
         }
       } else {
@@ -244,7 +239,8 @@ struct Reasoner::Impl {
     term_t a = PL_new_term_ref();
     PL_put_atom(a, module);
     qid_t q = PL_open_query(nullptr, PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION, p_drop, a);
-    PL_next_solution(q);
+    // drop_rule_module/1 is det; if it raised, the module's clauses are left for the process exit.
+    if (!PL_next_solution(q)) (void)PL_exception(q);
     PL_cut_query(q);
     PL_discard_foreign_frame(fid);
     PL_unregister_atom(module);
@@ -305,25 +301,29 @@ struct Reasoner::Impl {
     fid_t fid = PL_open_foreign_frame();
     term_t c = PL_new_term_refs(4);  // fast_cycle(M, Ids, Ds, Fs)
     PL_put_atom(c, rules_in_force->module);
-    PL_put_nil(c + 1);
+    // Building the goal fails only when Prolog's stacks are exhausted: then nothing runs.
+    bool built = PL_put_nil(c + 1) != 0;
     if (opts.frontiers) {
       term_t id = PL_new_term_ref();
-      for (auto it = snapshot.frontiers.rbegin(); it != snapshot.frontiers.rend(); ++it) {
-        PL_put_integer(id, it->id);
-        PL_cons_list(c + 1, id, c + 1);
-      }
+      for (auto it = snapshot.frontiers.rbegin(); built && it != snapshot.frontiers.rend(); ++it)
+        built = PL_put_integer(id, it->id) && PL_cons_list(c + 1, id, c + 1);
     }
     term_t a = PL_new_term_refs(3);  // bounded_call(ctxsar_rules:Goal, Limit, Token)
     term_t inner = PL_new_term_ref(), mod = PL_new_term_ref();
     // Without --why the cycle answers one integer per decision (line * 16 + value index): a
     // handful of C-API calls to read it back. With --why, terms with the bindings.
-    if (opts.params) PL_cons_functor_v(inner, opts.why ? f_fast_cycle : f_code_cycle, c);
-    else PL_cons_functor(inner, opts.why ? f_fast_frontier_cycle : f_code_frontier_cycle, c, c + 1, c + 3);
+    if (opts.params) built = built && PL_cons_functor_v(inner, opts.why ? f_fast_cycle : f_code_cycle, c);
+    else
+      built = built && PL_cons_functor(inner, opts.why ? f_fast_frontier_cycle : f_code_frontier_cycle, c, c + 1, c + 3);
     PL_put_atom(mod, atom_ctxsar_rules);
-    PL_cons_functor(a, f_colon, mod, inner);
-    PL_put_uint64(a + 1, options.inference_limit);
+    built = built && PL_cons_functor(a, f_colon, mod, inner) && PL_put_uint64(a + 1, options.inference_limit);
     std::int64_t token = watchdog->start(PL_thread_self());
-    PL_put_int64(a + 2, token);
+    built = built && PL_put_int64(a + 2, token);
+    if (!built) {
+      watchdog->finish(token);
+      PL_discard_foreign_frame(fid);
+      throw CycleError(CycleError::Kind::RuleException, "", "out of Prolog stack while building the cycle's goal");
+    }
 
     qid_t q = PL_open_query(nullptr, PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION, p_bounded, a);
     int rc = PL_next_solution(q);
@@ -374,18 +374,19 @@ struct Reasoner::Impl {
   void explain(atom_t module, term_t ex, term_t ids, CycleError::Kind& kind, int& line) const {
     term_t a = PL_new_term_refs(7);
     PL_put_atom(a, module);
-    PL_put_term(a + 1, ex);
-    PL_put_uint64(a + 2, options.inference_limit);
-    PL_put_term(a + 3, ids);
     std::int64_t token = watchdog->start(PL_thread_self());
-    PL_put_int64(a + 4, token);
+    bool built = PL_put_term(a + 1, ex) && PL_put_uint64(a + 2, options.inference_limit) && PL_put_term(a + 3, ids) &&
+                 PL_put_int64(a + 4, token);
+    if (!built) {  // out of stack: the kind and the rule stay unknown
+      watchdog->finish(token);
+      return;
+    }
     qid_t q = PL_open_query(nullptr, PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION, p_explain, a);
     if (PL_next_solution(q)) {
       atom_t k = 0;
-      PL_get_atom(a + 5, &k);
-      if (k == atom_inferences) kind = CycleError::Kind::InferenceLimit;
+      if (PL_get_atom(a + 5, &k) && k == atom_inferences) kind = CycleError::Kind::InferenceLimit;
       else if (k == atom_time) kind = CycleError::Kind::TimeLimit;
-      PL_get_integer(a + 6, &line);
+      if (!PL_get_integer(a + 6, &line)) line = 0;
     }
     PL_cut_query(q);
     watchdog->finish(token);
