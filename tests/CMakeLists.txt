@@ -35,3 +35,6 @@ add_test(NAME cmake_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cmake_consumer -P ${PROJECT_SOURCE_DIR}/tests/cmake_consumer/run.cmake)
 set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600)
+
+# The command line's exit codes and outputs.
+add_subdirectory(cli)
