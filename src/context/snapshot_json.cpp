@@ -16,13 +16,115 @@ namespace {
 
 using nlohmann::json;
 
-// Reads one snapshot with a running JSON pointer, so that every error names the key path.
+int lineOfByte(std::string_view text, std::size_t byte);
+
+// The line of the value at a JSON pointer path ("/battery/1/0"), found by re-reading the text
+// with nlohmann's SAX interface through an iterator that counts the characters consumed. Only
+// used on the error path, so a good snapshot is parsed once. 0 when the path is not found.
+class LineFinder : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  LineFinder(std::string_view text, std::string path) : text_(text), target_(std::move(path)) {}
+
+  int find() {
+    Counting first{text_.data(), &consumed_}, last{text_.data() + text_.size(), &consumed_};
+    nlohmann::json::sax_parse(first, last, this, nlohmann::json::input_format_t::json, false);
+    return found_ ? lineOfByte(text_, byte_) : 0;
+  }
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override {
+    if (!value(true)) return false;
+    stack_.push_back({false, 0, {}});
+    return true;
+  }
+  bool key(string_t& k) override {
+    stack_.back().key = k;
+    return true;
+  }
+  bool end_object() override { return pop(); }
+  bool start_array(std::size_t) override {
+    if (!value(true)) return false;
+    stack_.push_back({true, 0, {}});
+    return true;
+  }
+  bool end_array() override { return pop(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+
+ private:
+  // An input iterator over the text that counts how far the parser has read.
+  struct Counting {
+    using iterator_category = std::input_iterator_tag;
+    using value_type = char;
+    using difference_type = std::ptrdiff_t;
+    using pointer = const char*;
+    using reference = const char&;
+    const char* p;
+    std::size_t* consumed;
+    reference operator*() const { return *p; }
+    Counting& operator++() {
+      ++p;
+      ++*consumed;
+      return *this;
+    }
+    bool operator==(const Counting& o) const { return p == o.p; }
+    bool operator!=(const Counting& o) const { return p != o.p; }
+  };
+  struct Level {
+    bool array;
+    std::size_t index;
+    std::string key;
+  };
+
+  std::string path() const {
+    std::string out;
+    for (const auto& l : stack_) out += "/" + (l.array ? std::to_string(l.index) : l.key);
+    return out.empty() ? "/" : out;
+  }
+  // A value starts (or, for a scalar, has just been read) at the current position. An array's
+  // index moves on after a scalar here, after a container when it closes (pop).
+  bool value(bool container = false) {
+    if (!stack_.empty() && path() == target_) {
+      found_ = true;
+      byte_ = consumed_ > 0 ? consumed_ - 1 : 0;
+      return false;  // stop parsing
+    }
+    if (!container && !stack_.empty() && stack_.back().array) ++stack_.back().index;
+    return true;
+  }
+  bool pop() {
+    stack_.pop_back();
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+    return true;
+  }
+
+  std::string_view text_;
+  std::string target_;
+  std::vector<Level> stack_;
+  std::size_t consumed_ = 0, byte_ = 0;
+  bool found_ = false;
+};
+
+// Reads one snapshot with a running JSON pointer, so that every error names the key path and,
+// found from the text on the error path, its line.
 class Reader {
  public:
-  Reader(std::string_view source, int line) : source_(source), line_(line) {}
+  Reader(std::string_view source, std::string_view text) : source_(source), text_(text) {}
 
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw InputError(std::string(source_), line_, path + ": " + what);
+    // A missing key has no position of its own: name the line of its object instead.
+    std::string at = path;
+    int line = LineFinder(text_, at).find();
+    while (line == 0 && at.size() > 1) {
+      at = at.substr(0, at.rfind('/'));
+      line = at.empty() ? 0 : LineFinder(text_, at).find();
+    }
+    throw InputError(std::string(source_), line > 0 ? line : 1, path + ": " + what);
   }
 
   static std::string shown(const json& v) {
@@ -69,7 +171,7 @@ class Reader {
 
  private:
   std::string_view source_;
-  int line_;
+  std::string_view text_;
 };
 
 int lineOfByte(std::string_view text, std::size_t byte) {
@@ -109,7 +211,7 @@ ContextSnapshot parseSnapshot(std::string_view text, std::string_view source,
     if (auto pos = what.find("parse error"); pos != std::string::npos) what = what.substr(pos);
     throw InputError(std::string(source), lineOfByte(text, e.byte > 0 ? e.byte - 1 : 0), "malformed JSON: " + what);
   }
-  Reader r(source, 0);
+  Reader r(source, text);
   if (!doc.is_object()) r.fail("/", "expected a JSON object {\"time\": ..., \"robot_pose\": ..., \"map\": ...}");
 
   static const char* kKnown[] = {"time",   "map",        "robot_pose", "pose_history", "battery",  "stalls",

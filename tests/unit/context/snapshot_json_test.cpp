@@ -117,6 +117,23 @@ TEST(SnapshotJson, TypeConfusionNamesThePathAndWhatWasExpected) {
   EXPECT_NE(errorOf("[1, 2, 3]").find("expected a JSON object"), std::string::npos);
 }
 
+TEST(SnapshotJson, TypeErrorsNameTheLineOfTheValue) {
+  const std::string text =
+      "{\"time\": 1,\n"
+      " \"robot_pose\": [1, 2, 3],\n"
+      " \"map\": \"x\",\n"
+      " \"battery\": [[1, 0.5],\n"
+      "             [2, \"full\"]],\n"
+      " \"detections\": [{\"id\": 1, \"pos\": [1, 2]}]}";
+  EXPECT_NE(errorOf(text).find("test.json:5: /battery/1/1: expected a number"), std::string::npos) << errorOf(text);
+  std::string bad_pose = "{\"time\": 1,\n \"map\": \"x\",\n \"robot_pose\": [1, 2]}";
+  EXPECT_NE(errorOf(bad_pose).find("test.json:3: /robot_pose: expected an array of 3"), std::string::npos)
+      << errorOf(bad_pose);
+  std::string missing_id = "{\"time\": 1, \"robot_pose\": [1, 2, 3], \"map\": \"x\",\n\n \"detections\": [{\"pos\": [1, 2]}]}";
+  EXPECT_NE(errorOf(missing_id).find("test.json:3: /detections/0/id: missing required key"), std::string::npos)
+      << errorOf(missing_id);
+}
+
 TEST(SnapshotJson, AMapThatDoesNotLoadIsReported) {
   try {
     parseSnapshot(R"({"time": 1, "robot_pose": [1, 2, 3], "map": "missing.yaml"})", "s.json", kExample,
