@@ -32,6 +32,10 @@ constexpr double kCriticalNearRobotM = 10.0;
 /// The robot's grid (m): 0.2 m keeps the planners' clearance fields at a million cells on a
 /// 200 m arena (at 0.1 m each plan's distance transform dominated the mission's time).
 constexpr double kMapResolutionM = 0.2;
+/// Length of the back-up-and-turn manoeuvre when a plan cannot start (s).
+constexpr double kUnstickS = 2.0;
+/// When every frontier is blacklisted, the blacklist is cleared at most this often (s).
+constexpr double kBlacklistRetryS = 30.0;
 /// A comm point this close counts as reached (m).
 constexpr double kCommReachedM = 1.0;
 
@@ -152,6 +156,9 @@ struct Mission::Impl {
   std::optional<robot::Waypoint> goal;
   robot::FrontierId goal_frontier = 0;
   bool explore_now = true;
+  double unstick_until_s = -1.0;
+  bool nav_fresh = false;  ///< nav->lastOutput() is from the previous step
+  double blacklist_cleared_s = -1e300;
 
   void load();
   void apply(const context::Decisions& d);
@@ -276,9 +283,12 @@ void Mission::Impl::setGoal(GoalKind kind, const robot::Waypoint& w) {
 }
 
 robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
+  // The navigator's last status counts only if it was updated in the previous step (not during
+  // the back-up manoeuvre, not since a cancel).
   const robot::NavStatus last = nav->lastOutput().status;
-  const bool failed = last == robot::NavStatus::PlanFailed;
-  const bool reached = last == robot::NavStatus::GoalReached;
+  const bool failed = nav_fresh && last == robot::NavStatus::PlanFailed;
+  const bool reached = nav_fresh && last == robot::NavStatus::GoalReached;
+  nav_fresh = false;
   const auto vm_goal = victims.update(t_s, pose, goal_kind == GoalKind::Victim && failed,
                                       [this](int id) { return sim->takePhoto(id); });
   bool comm = false;
@@ -305,8 +315,15 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
       explore_now = true;
     }
     if (goal_kind == GoalKind::Frontier && failed) {
-      explorer->blacklist(goal_frontier);
-      explore_now = true;
+      const robot::PlanStatus why = nav->lastOutput().plan_status;
+      if (why == robot::PlanStatus::StartInCollision || why == robot::PlanStatus::StartOffMap)
+        unstick_until_s = t_s + kUnstickS;  // the robot's own spot is the problem, not the frontier
+      else
+        explorer->blacklist(goal_frontier);
+      nav->cancel();
+      goal_kind = GoalKind::None;
+      goal.reset();
+      // the next choice waits for the next explore tick: a failed plan can cost 0.5 s of CPU
     }
     if (goal_kind == GoalKind::Frontier && reached) {
       // Reached and still a frontier (e.g. behind the robot, in the laser's blind sector):
@@ -328,10 +345,22 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
         const robot::Frontier& f = r.frontiers[*r.goal];
         goal_frontier = f.id;
         setGoal(GoalKind::Frontier, {f.goal_x_m, f.goal_y_m});
+      } else if (!keep && explorer->params().expl_enabled && !r.frontiers.empty() &&
+                 t_s - blacklist_cleared_s >= kBlacklistRetryS) {
+        // Every frontier left failed once: the map has changed since, try them again.
+        explorer->clearBlacklist();
+        blacklist_cleared_s = t_s;
+        explore_now = true;
       }
     }
   }
+  if (t_s < unstick_until_s) {
+    // The planners refuse to start inside an obstacle of the robot's map: back up, then turn.
+    const bool back = unstick_until_s - t_s > kUnstickS / 2;
+    return back ? robot::VelocityCommand{-0.15, 0.0} : robot::VelocityCommand{0.0, 0.6};
+  }
   robot::CriticalQuery critical = [this](double x, double y) { return elevation.isCritical(x, y); };
+  nav_fresh = true;
   return nav->update(pose, t_s, mapper->grid(), critical).command;
 }
 
@@ -421,7 +450,7 @@ MissionSummary Mission::run() {
     const bool alive = m.sim->alive();
     const bool cycle_now = k % cycle_every == 0;
     if (alive) cmd = m.control(t, cycle_now);
-    m.builder->observeStall(t, m.nav->lastOutput().status == robot::NavStatus::Stalled);
+    m.builder->observeStall(t, m.nav_fresh && m.nav->lastOutput().status == robot::NavStatus::Stalled);
     if (cycle_now || !alive || k >= steps) {
       context::SnapshotPtr snap = m.snapshot(t);
       m.source->publish(snap);

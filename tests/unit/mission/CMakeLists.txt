@@ -3,4 +3,7 @@ if(TARGET ctxsar_mission)
   ctxsar_test(mission_snapshot_builder_test SOURCES snapshot_builder_test.cpp LINKS ctxsar::mission)
   ctxsar_test(mission_victim_manager_test SOURCES victim_manager_test.cpp LINKS ctxsar::mission)
   ctxsar_test(mission_mission_test SOURCES mission_test.cpp LINKS ctxsar::mission nlohmann_json::nlohmann_json)
+  # The determinism test runs `ctxsar run` twice (one mission per process, DESIGN §1).
+  target_compile_definitions(mission_mission_test PRIVATE CTXSAR_BINARY="$<TARGET_FILE:ctxsar>")
+  add_dependencies(mission_mission_test ctxsar)
 endif()

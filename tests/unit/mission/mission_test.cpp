@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -68,18 +70,26 @@ fs::path MissionTest::root_;
 }  // namespace
 
 TEST_F(MissionTest, SameSeedSameSummaryAndSameSnapshotBytes) {
-  const auto a = mission::Mission(*runtime_, options("a")).run();
-  const auto b = mission::Mission(*runtime_, options("b")).run();
-  EXPECT_EQ(a.toJson(), b.toJson());
+  // One mission per process, as experiments run them (OMPL's seed is process-wide: DESIGN §1).
+  auto run = [&](const std::string& out, int seed) {
+    const std::string cmd = std::string("\"") + CTXSAR_BINARY + "\" run --world \"" + (root_ / "world").string() +
+                            "\" --rules \"" + kContext.string() + "\" --duration 90 --seed " + std::to_string(seed) +
+                            " --out \"" + (root_ / out).string() + "\" > /dev/null";
+    return std::system(cmd.c_str());
+  };
+  ASSERT_EQ(run("a", 3), 0);
+  ASSERT_EQ(run("b", 3), 0);
+  ASSERT_EQ(run("c", 4), 0);
   const std::string la = slurp(root_ / "a/snapshots.jsonl");
-  EXPECT_FALSE(la.empty());
-  EXPECT_EQ(la, slurp(root_ / "b/snapshots.jsonl"));
-  EXPECT_EQ(slurp(root_ / "a/summary.json"), slurp(root_ / "b/summary.json"));
-  // The robot did something, and another seed does something else.
-  EXPECT_GT(a.distance_m, 5.0);
-  EXPECT_GT(a.explored_final_m2, 50.0);
-  const auto c = mission::Mission(*runtime_, options("c", kContext, 4)).run();
-  EXPECT_NE(la, slurp(root_ / "c/snapshots.jsonl"));
+  EXPECT_GT(std::count(la.begin(), la.end(), '\n'), 90);
+  EXPECT_TRUE(la == slurp(root_ / "b/snapshots.jsonl")) << "snapshots.jsonl differs between two runs of seed 3";
+  const std::string sa = slurp(root_ / "a/summary.json");
+  EXPECT_EQ(sa, slurp(root_ / "b/summary.json"));
+  EXPECT_TRUE(la != slurp(root_ / "c/snapshots.jsonl")) << "another seed gave the same mission";
+  // The robot did something.
+  const auto j = nlohmann::json::parse(sa);
+  EXPECT_GT(j.at("distance_m").get<double>(), 5.0);
+  EXPECT_GT(j.at("explored_final_m2").get<double>(), 50.0);
 }
 
 TEST_F(MissionTest, TheDecisionsReachTheModulesOneStepLater) {
