@@ -36,6 +36,8 @@ constexpr double kMapResolutionM = 0.2;
 constexpr double kUnstickS = 2.0;
 /// When every frontier is blacklisted, the blacklist is cleared at most this often (s).
 constexpr double kBlacklistRetryS = 30.0;
+/// The coarse planner's iteration budget in a mission (see Impl::load).
+constexpr std::uint64_t kCoarsePlanIterations = 30000;
 /// A comm point this close counts as reached (m).
 constexpr double kCommReachedM = 1.0;
 
@@ -211,6 +213,10 @@ void Mission::Impl::load() {
   });
   robot::NavigatorOptions no;
   no.seed = opt.seed;
+  // A coarse plan to an unreachable frontier spends its whole budget (200000 iterations, ~0.5 s
+  // of CPU on a 10^6-cell map) and the navigator retries every second: in a mission that
+  // dominated the run time. Frontier goals are cheap to give up on (the next one is chosen).
+  no.coarse.max_iterations = kCoarsePlanIterations;
   nav = std::make_unique<robot::Navigator>(no);
 
   const auto& s = world->start();
