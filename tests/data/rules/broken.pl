@@ -1,4 +1,4 @@
-% A broken edit: a syntax error on line 3 and an unknown value on line 4.
+% A broken edit: line 2 lacks its full stop (the term runs into line 3), line 4 has an unknown value.
 if true then max_speed = lowSpeed
 if true then mob_weight = highMobWeight.
 if true then vict_weight = hugeVictWeight.
