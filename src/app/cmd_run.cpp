@@ -52,14 +52,16 @@ int runMission(const RunArgs& a) {
   mission::Mission m(runtime, o);
   const auto wall0 = std::chrono::steady_clock::now();
   const mission::MissionSummary s = m.run();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   char line[512];
-  std::snprintf(line, sizeof line,
-                "run seed %llu %s: %.0f s simulated (%.0f sim-s/wall-s), explored %.0f m2, %zu victims "
-                "photographed, time to live %.1f s, %s, %zu stalls -> %s\n",
-                static_cast<unsigned long long>(s.seed), o.rules_file.filename().c_str(), s.end_time_s,
-                wall_s > 0 ? s.end_time_s / wall_s : 0.0, s.explored_final_m2, s.victims_photographed,
-                s.time_to_live_s, s.fate.c_str(), s.stalls, o.out_dir.c_str());
+  std::snprintf(
+      line, sizeof line,
+      "run seed %llu %s: %.0f s simulated (%.0f sim-s/wall-s), explored %.0f m2, %zu victims "
+      "photographed, time to live %.1f s, %s, %zu stalls -> %s\n",
+      static_cast<unsigned long long>(s.seed), o.rules_file.filename().c_str(), s.end_time_s,
+      wall_s > 0 ? s.end_time_s / wall_s : 0.0, s.explored_final_m2, s.victims_photographed,
+      s.time_to_live_s, s.fate.c_str(), s.stalls, o.out_dir.c_str());
   std::cout << line;
   return kExitOk;
 }
@@ -68,12 +70,15 @@ int runMission(const RunArgs& a) {
 
 void registerRunCommand(CLI::App& app, Runner& run) {
   auto args = std::make_shared<RunArgs>();
-  auto* r = app.add_subcommand("run", "Run one mission on the simulator (the S loop and the context loop)");
-  r->add_option("--world", args->world, "world folder holding world.yaml (default maps/german_open_2008)");
+  auto* r = app.add_subcommand(
+      "run", "Run one mission on the simulator (the S loop and the context loop)");
+  r->add_option("--world", args->world,
+                "world folder holding world.yaml (default maps/german_open_2008)");
   r->add_option("--rules", args->rules, "rule file (default prolog/rules/context.pl)");
   r->add_option("--duration", args->duration_s, "simulated seconds (default 900)");
   r->add_option("--seed", args->seed, "mission seed (default 1)");
-  r->add_option("--realtime", args->realtime, "0: as fast as possible, deterministic (only 0 is implemented)");
+  r->add_option("--realtime", args->realtime,
+                "0: as fast as possible, deterministic (only 0 is implemented)");
   r->add_option("--out", args->out, "output folder (default out/run-<seed>)");
   r->callback([&run, args] { run = [args] { return runMission(*args); }; });
 }

@@ -43,10 +43,14 @@ constexpr double kCommReachedM = 1.0;
 
 std::string fateName(sim::Fate f) {
   switch (f) {
-    case sim::Fate::kAlive: return "alive";
-    case sim::Fate::kFellInHole: return "fell_in_hole";
-    case sim::Fate::kRolledOver: return "rolled_over";
-    case sim::Fate::kStallTimeout: return "stall_timeout";
+    case sim::Fate::kAlive:
+      return "alive";
+    case sim::Fate::kFellInHole:
+      return "fell_in_hole";
+    case sim::Fate::kRolledOver:
+      return "rolled_over";
+    case sim::Fate::kStallTimeout:
+      return "stall_timeout";
   }
   return "unknown";
 }
@@ -82,12 +86,14 @@ json decisionsJson(const context::Decisions& ds) {
 }
 
 bool sameNav(const robot::NavigatorParams& a, const robot::NavigatorParams& b) {
-  return a.motion_planner == b.motion_planner && a.max_speed_mps == b.max_speed_mps && a.max_jog_radps == b.max_jog_radps;
+  return a.motion_planner == b.motion_planner && a.max_speed_mps == b.max_speed_mps &&
+         a.max_jog_radps == b.max_jog_radps;
 }
 
 }  // namespace
 
-std::string cycleRecordJson(const context::ContextSnapshot& snapshot, const context::Decisions& decisions) {
+std::string cycleRecordJson(const context::ContextSnapshot& snapshot,
+                            const context::Decisions& decisions) {
   json line;
   line["snapshot"] = json::parse(context::toJson(snapshot));
   line["decisions"] = decisionsJson(decisions);
@@ -96,11 +102,15 @@ std::string cycleRecordJson(const context::ContextSnapshot& snapshot, const cont
 
 void MissionOptions::validate() const {
   auto bad = [](const std::string& what) { throw InputError("", 0, what); };
-  if (!(duration_s > 0.0) || !std::isfinite(duration_s)) bad("duration must be a positive number of seconds");
+  if (!(duration_s > 0.0) || !std::isfinite(duration_s))
+    bad("duration must be a positive number of seconds");
   if (!(s_step_s >= 0.01 && s_step_s <= 0.2)) bad("the S step must be in [0.01, 0.2] s");
-  if (!(context_period_s >= s_step_s) || !std::isfinite(context_period_s)) bad("the context period must be at least one S step");
+  if (!(context_period_s >= s_step_s) || !std::isfinite(context_period_s))
+    bad("the context period must be at least one S step");
   if (!(realtime >= 0.0) || !std::isfinite(realtime)) bad("--realtime must be >= 0");
-  if (realtime != 0.0) bad("--realtime " + std::to_string(realtime) + ": only --realtime 0 (simulated time, deterministic) is implemented");
+  if (realtime != 0.0)
+    bad("--realtime " + std::to_string(realtime) +
+        ": only --realtime 0 (simulated time, deterministic) is implemented");
 }
 
 std::string MissionSummary::toJson() const {
@@ -132,7 +142,8 @@ std::string MissionSummary::toJson() const {
 struct Mission::Impl {
   enum class GoalKind { None, Frontier, Victim, Comm };
 
-  Impl(const context::PrologRuntime& rt, MissionOptions o) : runtime(rt), opt(std::move(o)), reasoner(rt) {}
+  Impl(const context::PrologRuntime& rt, MissionOptions o)
+      : runtime(rt), opt(std::move(o)), reasoner(rt) {}
 
   const context::PrologRuntime& runtime;
   MissionOptions opt;
@@ -153,7 +164,7 @@ struct Mission::Impl {
 
   context::Decisions in_force;  ///< the decisions the modules run with
   bool go_to_comm = false;
-  robot::Pose2D pose;           ///< the robot's estimate
+  robot::Pose2D pose;  ///< the robot's estimate
   GoalKind goal_kind = GoalKind::None;
   std::optional<robot::Waypoint> goal;
   robot::FrontierId goal_frontier = 0;
@@ -179,11 +190,16 @@ struct Mission::Impl {
 void Mission::Impl::load() {
   opt.validate();
   const fs::path yaml = opt.world_dir / "world.yaml";
-  if (!fs::is_regular_file(yaml)) throw InputError(opt.world_dir.string(), 0, "no world.yaml in this folder (expected a world, e.g. maps/german_open_2008)");
+  if (!fs::is_regular_file(yaml))
+    throw InputError(opt.world_dir.string(), 0,
+                     "no world.yaml in this folder (expected a world, e.g. maps/german_open_2008)");
   world = sim::World::load(yaml);
-  if (world->aprioriPath().empty()) throw InputError(yaml.string(), 0, "the world names no a priori map (key `apriori`)");
-  apriori = std::make_shared<const world::AprioriMap>(world::AprioriMap::load(world->aprioriPath()));
-  if (!fs::is_regular_file(opt.rules_file)) throw InputError(opt.rules_file.string(), 0, "no such rule file");
+  if (world->aprioriPath().empty())
+    throw InputError(yaml.string(), 0, "the world names no a priori map (key `apriori`)");
+  apriori =
+      std::make_shared<const world::AprioriMap>(world::AprioriMap::load(world->aprioriPath()));
+  if (!fs::is_regular_file(opt.rules_file))
+    throw InputError(opt.rules_file.string(), 0, "no such rule file");
   const context::LoadResult loaded = reasoner.load(opt.rules_file);
   if (!loaded.ok) {
     std::string msg = "the rule file does not load:";
@@ -205,7 +221,8 @@ void Mission::Impl::load() {
   mo.size_x_m = g.width * g.resolution_m + 2 * margin;
   mo.size_y_m = g.height * g.resolution_m + 2 * margin;
   mapper = std::make_unique<robot::OccupancyMapper>(mo);
-  explorer = std::make_unique<robot::FrontierExplorer>(robot::FrontierExplorerOptions{}, robot::aprioriTerms(*apriori));
+  explorer = std::make_unique<robot::FrontierExplorer>(robot::FrontierExplorerOptions{},
+                                                       robot::aprioriTerms(*apriori));
   explorer->setInvalidator([this](const robot::Frontier& f) {
     // Answered from the last context cycle (never Prolog inside the S step): false if not asked.
     const auto* d = in_force.frontierDecision(static_cast<int>(f.id), "invalidate_frontier");
@@ -221,7 +238,8 @@ void Mission::Impl::load() {
 
   const auto& s = world->start();
   pose = {s.x_m, s.y_m, s.yaw_rad};
-  builder = std::make_unique<SnapshotBuilder>(apriori, fs::absolute(world->aprioriPath()).lexically_normal().string());
+  builder = std::make_unique<SnapshotBuilder>(
+      apriori, fs::absolute(world->aprioriPath()).lexically_normal().string());
   in_force = reasoner.current();
   apply(in_force);
   source = std::make_unique<LiveContextSource>(snapshot(0.0));
@@ -301,7 +319,8 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
   if (go_to_comm && !apriori->commPoints().empty()) {
     const auto& cps = apriori->commPoints();
     const auto best = std::min_element(cps.begin(), cps.end(), [&](const auto& a, const auto& b) {
-      return std::hypot(a.x_m - pose.x_m, a.y_m - pose.y_m) < std::hypot(b.x_m - pose.x_m, b.y_m - pose.y_m);
+      return std::hypot(a.x_m - pose.x_m, a.y_m - pose.y_m) <
+             std::hypot(b.x_m - pose.x_m, b.y_m - pose.y_m);
     });
     comm = true;
     if (std::hypot(best->x_m - pose.x_m, best->y_m - pose.y_m) > kCommReachedM) {
@@ -343,10 +362,11 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
       explore_now = false;
       // Hysteresis: keep driving to the frontier chosen before while it is still there (every
       // new goal is a new plan); a new weighting applies to the next choice.
-      const bool keep = goal_kind == GoalKind::Frontier && !explore_now_forced &&
-                        std::any_of(r.frontiers.begin(), r.frontiers.end(), [&](const robot::Frontier& f) {
-                          return f.id == goal_frontier && !f.invalidated && !f.blacklisted;
-                        });
+      const bool keep =
+          goal_kind == GoalKind::Frontier && !explore_now_forced &&
+          std::any_of(r.frontiers.begin(), r.frontiers.end(), [&](const robot::Frontier& f) {
+            return f.id == goal_frontier && !f.invalidated && !f.blacklisted;
+          });
       if (!keep && explorer->params().expl_enabled && r.goal) {
         const robot::Frontier& f = r.frontiers[*r.goal];
         goal_frontier = f.id;
@@ -384,15 +404,18 @@ context::SnapshotPtr Mission::Impl::snapshot(double t_s) {
   for (const auto& f : explorer->result().frontiers)
     if (!f.blacklisted) fs.push_back(&f);
   if (fs.size() > kMaxSnapshotFrontiers) {
-    std::stable_sort(fs.begin(), fs.end(), [](auto* a, auto* b) { return a->path_distance_m < b->path_distance_m; });
+    std::stable_sort(fs.begin(), fs.end(),
+                     [](auto* a, auto* b) { return a->path_distance_m < b->path_distance_m; });
     fs.resize(kMaxSnapshotFrontiers);
     std::sort(fs.begin(), fs.end(), [](auto* a, auto* b) { return a->id < b->id; });
   }
   std::set<std::pair<double, double>> critical;
-  for (const auto& c : elevation.criticalNear(pose.x_m, pose.y_m, kCriticalNearRobotM)) critical.insert(c);
+  for (const auto& c : elevation.criticalNear(pose.x_m, pose.y_m, kCriticalNearRobotM))
+    critical.insert(c);
   for (const auto* f : fs) {
     in.frontiers.push_back({static_cast<int>(f->id), {f->centroid_x_m, f->centroid_y_m}});
-    for (const auto& c : elevation.criticalNear(f->centroid_x_m, f->centroid_y_m, context::kCriticalRadiusM))
+    for (const auto& c :
+         elevation.criticalNear(f->centroid_x_m, f->centroid_y_m, context::kCriticalRadiusM))
       critical.insert(c);
   }
   for (const auto& [x, y] : critical) in.critical.push_back({x, y});
@@ -406,7 +429,9 @@ Mission::Mission(const context::PrologRuntime& runtime, MissionOptions options)
 
 Mission::~Mission() = default;
 
-void Mission::onCycle(std::function<void(const CycleRecord&)> callback) { impl_->on_cycle = std::move(callback); }
+void Mission::onCycle(std::function<void(const CycleRecord&)> callback) {
+  impl_->on_cycle = std::move(callback);
+}
 
 const LiveContextSource& Mission::contextSource() const { return *impl_->source; }
 
@@ -447,7 +472,8 @@ MissionSummary Mission::run() {
       // The simulator's clock accumulates dt; the mission's is k / steps-per-second, exact at
       // every whole second (the context cycles' times).
       t = static_cast<double>(k) * dt;
-      if (std::abs(1.0 / dt - std::round(1.0 / dt)) < 1e-9) t = static_cast<double>(k) / std::round(1.0 / dt);
+      if (std::abs(1.0 / dt - std::round(1.0 / dt)) < 1e-9)
+        t = static_cast<double>(k) / std::round(1.0 / dt);
       (void)out.time_s;
       m.perceive(out);
       for (int c : kCheckpoints)
@@ -456,14 +482,17 @@ MissionSummary Mission::run() {
     const bool alive = m.sim->alive();
     const bool cycle_now = k % cycle_every == 0;
     if (alive) cmd = m.control(t, cycle_now);
-    m.builder->observeStall(t, m.nav_fresh && m.nav->lastOutput().status == robot::NavStatus::Stalled);
+    m.builder->observeStall(t,
+                            m.nav_fresh && m.nav->lastOutput().status == robot::NavStatus::Stalled);
     if (cycle_now || !alive || k >= steps) {
       context::SnapshotPtr snap = m.snapshot(t);
       m.source->publish(snap);
-      const context::CycleResult r = m.reasoner.cycle(*snap, context::EvalOptions{false, true, true});
+      const context::CycleResult r =
+          m.reasoner.cycle(*snap, context::EvalOptions{false, true, true});
       ++sum.cycles;
       if (!r.ok) ++sum.failed_cycles;
-      if (jsonl.is_open()) jsonl << cycleRecordJson(*snap, r.decisions) << std::endl;  // flushed per line
+      if (jsonl.is_open())
+        jsonl << cycleRecordJson(*snap, r.decisions) << std::endl;  // flushed per line
       pending = CycleRecord{snap, r.decisions, r.ok, r.error, {}};
     }
     if (!alive || k >= steps) break;
@@ -477,7 +506,8 @@ MissionSummary Mission::run() {
   sum.end_time_s = t;
   sum.explored_final_m2 = m.mapper->knownAreaM2();
   for (int c : kCheckpoints)
-    if (c <= m.opt.duration_s + 1e-9 && !sum.explored_m2.contains(c)) sum.explored_m2[c] = sum.explored_final_m2;
+    if (c <= m.opt.duration_s + 1e-9 && !sum.explored_m2.contains(c))
+      sum.explored_m2[c] = sum.explored_final_m2;
   sum.victims_photographed = m.victims.victimsPhotographed();
   sum.victims_confirmed = m.victims.confirmedCount();
   sum.photos_taken = m.victims.photosTaken();
@@ -492,7 +522,8 @@ MissionSummary Mission::run() {
     std::ofstream s(m.opt.out_dir / "summary.json", std::ios::trunc);
     s << sum.toJson() << "\n";
     s.flush();
-    if (!s) throw InputError((m.opt.out_dir / "summary.json").string(), 0, "cannot write the summary");
+    if (!s)
+      throw InputError((m.opt.out_dir / "summary.json").string(), 0, "cannot write the summary");
   }
   return sum;
 }

@@ -8,7 +8,9 @@ namespace {
 
 double number(const context::Decisions& d, std::string_view param) {
   const auto n = d.numeric(param);
-  if (!n) throw LogicError("Tc/d: parameter " + std::string(param) + " has no number for value " + d.symbol(param));
+  if (!n)
+    throw LogicError("Tc/d: parameter " + std::string(param) + " has no number for value " +
+                     d.symbol(param));
   return *n;
 }
 
@@ -20,8 +22,9 @@ bool is(const context::Decisions& d, std::string_view param, std::string_view sy
 
 ModuleParams moduleParams(const context::Decisions& d) {
   ModuleParams p;
-  p.navigator.motion_planner =
-      is(d, "motion_planner", "finePlanner") ? robot::MotionPlanner::Fine : robot::MotionPlanner::Coarse;
+  p.navigator.motion_planner = is(d, "motion_planner", "finePlanner")
+                                   ? robot::MotionPlanner::Fine
+                                   : robot::MotionPlanner::Coarse;
   p.navigator.max_speed_mps = number(d, "max_speed");
   p.navigator.max_jog_radps = number(d, "max_jog");
   p.go_to_comm = is(d, "go_to_comm", "true");

@@ -51,7 +51,8 @@ context::SnapshotPtr SnapshotBuilder::build(const SInputs& in) {
   s->map = map_;
   s->robot_pose = in.robot_pose;
   s->pose_history = poses_;  // the past only: poseAt(t >= now) answers the current pose
-  if (poses_.empty() || poses_.back().time_s < in.time_s) poses_.push_back({in.time_s, in.robot_pose});
+  if (poses_.empty() || poses_.back().time_s < in.time_s)
+    poses_.push_back({in.time_s, in.robot_pose});
   s->battery = battery_;
   s->stalls = stalls_;
   s->plan = in.plan;

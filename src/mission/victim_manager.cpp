@@ -9,7 +9,9 @@ namespace ctxsar::mission {
 
 void VictimManagerOptions::validate() const {
   auto positive = [](double v, const char* name) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw LogicError(std::string("VictimManagerOptions::") + name + " must be positive and finite");
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw LogicError(std::string("VictimManagerOptions::") + name +
+                       " must be positive and finite");
   };
   positive(snap_distance_m, "snap_distance_m");
   positive(increased_snap_distance_m, "increased_snap_distance_m");
@@ -17,12 +19,16 @@ void VictimManagerOptions::validate() const {
   positive(reach_tolerance_m, "reach_tolerance_m");
   positive(max_pick_distance_m, "max_pick_distance_m");
   positive(give_up_s, "give_up_s");
-  if (!(decide_delay_s >= 0.0) || !std::isfinite(decide_delay_s)) throw LogicError("VictimManagerOptions::decide_delay_s must be >= 0");
-  if (multi_photo_count < 1) throw LogicError("VictimManagerOptions::multi_photo_count must be >= 1");
+  if (!(decide_delay_s >= 0.0) || !std::isfinite(decide_delay_s))
+    throw LogicError("VictimManagerOptions::decide_delay_s must be >= 0");
+  if (multi_photo_count < 1)
+    throw LogicError("VictimManagerOptions::multi_photo_count must be >= 1");
   if (min_sightings < 1) throw LogicError("VictimManagerOptions::min_sightings must be >= 1");
 }
 
-VictimManager::VictimManager(VictimManagerOptions options) : options_(options) { options_.validate(); }
+VictimManager::VictimManager(VictimManagerOptions options) : options_(options) {
+  options_.validate();
+}
 
 void VictimManager::addDetections(const std::vector<sim::VictimDetection>& detections) {
   for (const auto& d : detections) {
@@ -51,7 +57,8 @@ std::vector<context::Detection> VictimManager::detections() const {
 
 robot::Waypoint VictimManager::standpoint(int k) const {
   const Track& t = tracks_.at(*current_);
-  const double d = params_.increase_snap_distance ? options_.increased_snap_distance_m : options_.snap_distance_m;
+  const double d = params_.increase_snap_distance ? options_.increased_snap_distance_m
+                                                  : options_.snap_distance_m;
   // Viewpoints 0, +step, -step, +2 step, ... around the bearing the robot came from.
   const int ring = (k + 1) / 2;
   const double offset = (k % 2 == 1 ? 1.0 : -1.0) * ring * options_.multi_photo_step_rad;
@@ -71,8 +78,8 @@ void VictimManager::finish() {
   current_.reset();
 }
 
-std::optional<robot::Waypoint> VictimManager::update(double t_s, const robot::Pose2D& pose, bool goal_failed,
-                                                     const Photographer& photo) {
+std::optional<robot::Waypoint> VictimManager::update(double t_s, const robot::Pose2D& pose,
+                                                     bool goal_failed, const Photographer& photo) {
   if (!current_) {
     double best = std::numeric_limits<double>::infinity();
     for (const auto& [id, t] : tracks_) {
@@ -104,7 +111,8 @@ std::optional<robot::Waypoint> VictimManager::update(double t_s, const robot::Po
       return std::nullopt;
     }
     const robot::Waypoint sp = standpoint(photos_of_current_);
-    const bool reached = std::hypot(sp.x_m - pose.x_m, sp.y_m - pose.y_m) <= options_.reach_tolerance_m;
+    const bool reached =
+        std::hypot(sp.x_m - pose.x_m, sp.y_m - pose.y_m) <= options_.reach_tolerance_m;
     if (reached || goal_failed) shoot(photo);  // unreachable standpoint: the best shot from here
     if (photos_of_current_ >= wanted) {
       finish();

@@ -30,7 +30,7 @@ struct MissionOptions {
   /// 0: as fast as possible, the context loop stepped in simulated time (deterministic). Other
   /// values are not implemented yet (run() throws ctxsar::InputError).
   double realtime = 0.0;
-  std::filesystem::path out_dir;     ///< empty: nothing is written
+  std::filesystem::path out_dir;  ///< empty: nothing is written
   /// Throws ctxsar::InputError naming the first bad field.
   void validate() const;
 };
@@ -39,7 +39,7 @@ struct MissionOptions {
 struct CycleRecord {
   context::SnapshotPtr snapshot;
   context::Decisions decisions;
-  bool ok = true;      ///< false: the cycle failed and the previous decisions stayed in force
+  bool ok = true;  ///< false: the cycle failed and the previous decisions stayed in force
   std::string error;
   ModuleParams applied;  ///< read back from the modules once the decisions were applied
 };
@@ -60,7 +60,7 @@ struct MissionSummary {
   std::size_t photos_taken = 0;
   double time_to_live_s = 0.0;  ///< the onset of the fatal hazard, or end_time_s if it survived
   bool alive = true;
-  std::string fate;  ///< "alive", "fell_in_hole", "rolled_over", "stall_timeout"
+  std::string fate;      ///< "alive", "fell_in_hole", "rolled_over", "stall_timeout"
   bool stalled = false;  ///< the mission ended in an unsolvable stall
   std::size_t stalls = 0;
   double distance_m = 0.0;

@@ -23,9 +23,9 @@ struct SnapshotBuilderOptions {
 /// truth). Positions in the map frame, metres; times in simulated seconds.
 struct SInputs {
   double time_s = 0.0;
-  context::Pose2 robot_pose;             ///< the localisation's estimate
-  double battery_level = 1.0;            ///< in [0, 1]
-  std::vector<context::Point2> plan;     ///< the navigator's remaining waypoints
+  context::Pose2 robot_pose;          ///< the localisation's estimate
+  double battery_level = 1.0;         ///< in [0, 1]
+  std::vector<context::Point2> plan;  ///< the navigator's remaining waypoints
   std::vector<context::Detection> detections;
   std::optional<int> current_victim;
   context::ElevationFlags elevation;

@@ -25,8 +25,8 @@ struct VictimManagerOptions {
   /// Bearing step between the viewpoints of multi_photo (0.7 rad = 40°, more than the
   /// simulator's 30° viewpoint separation).
   double multi_photo_step_rad = 0.7;
-  double reach_tolerance_m = 0.6;  ///< a standpoint this close counts as reached
-  int min_sightings = 2;           ///< a detection id seen this often is a confirmed victim
+  double reach_tolerance_m = 0.6;     ///< a standpoint this close counts as reached
+  int min_sightings = 2;              ///< a detection id seen this often is a confirmed victim
   double max_pick_distance_m = 10.0;  ///< farther confirmed detections wait
   double give_up_s = 40.0;  ///< per victim: then the photos are taken from where the robot is
   /// No photo of a newly picked victim before this (s): the next context cycle first decides
@@ -54,8 +54,8 @@ class VictimManager {
   /// handled, takes the photos that are due through `photo`, and returns the standpoint the
   /// navigator should drive to (empty: the victim manager does not need the robot).
   /// `goal_failed` says the navigator could not reach the last standpoint.
-  std::optional<robot::Waypoint> update(double t_s, const robot::Pose2D& pose,
-                                        bool goal_failed, const Photographer& photo);
+  std::optional<robot::Waypoint> update(double t_s, const robot::Pose2D& pose, bool goal_failed,
+                                        const Photographer& photo);
 
   /// The confirmed detections not handled yet plus the current one (for the snapshot).
   std::vector<context::Detection> detections() const;

@@ -72,9 +72,10 @@ fs::path MissionTest::root_;
 TEST_F(MissionTest, SameSeedSameSummaryAndSameSnapshotBytes) {
   // One mission per process, as experiments run them (OMPL's seed is process-wide: DESIGN §1).
   auto run = [&](const std::string& out, int seed) {
-    const std::string cmd = std::string("\"") + CTXSAR_BINARY + "\" run --world \"" + (root_ / "world").string() +
-                            "\" --rules \"" + kContext.string() + "\" --duration 90 --seed " + std::to_string(seed) +
-                            " --out \"" + (root_ / out).string() + "\" > /dev/null";
+    const std::string cmd = std::string("\"") + CTXSAR_BINARY + "\" run --world \"" +
+                            (root_ / "world").string() + "\" --rules \"" + kContext.string() +
+                            "\" --duration 90 --seed " + std::to_string(seed) + " --out \"" +
+                            (root_ / out).string() + "\" > /dev/null";
     return std::system(cmd.c_str());
   };
   ASSERT_EQ(run("a", 3), 0);
@@ -82,7 +83,8 @@ TEST_F(MissionTest, SameSeedSameSummaryAndSameSnapshotBytes) {
   ASSERT_EQ(run("c", 4), 0);
   const std::string la = slurp(root_ / "a/snapshots.jsonl");
   EXPECT_GT(std::count(la.begin(), la.end(), '\n'), 90);
-  EXPECT_TRUE(la == slurp(root_ / "b/snapshots.jsonl")) << "snapshots.jsonl differs between two runs of seed 3";
+  EXPECT_TRUE(la == slurp(root_ / "b/snapshots.jsonl"))
+      << "snapshots.jsonl differs between two runs of seed 3";
   const std::string sa = slurp(root_ / "a/summary.json");
   EXPECT_EQ(sa, slurp(root_ / "b/summary.json"));
   EXPECT_TRUE(la != slurp(root_ / "c/snapshots.jsonl")) << "another seed gave the same mission";
@@ -137,7 +139,8 @@ TEST_F(MissionTest, AStalledSnapshotPutsTheFinePlannerOnTheNavigator) {
   EXPECT_DOUBLE_EQ(p.navigator.max_speed_mps, 0.3);
   EXPECT_FALSE(p.explorer.expl_enabled);
   s.stalls = {{90.0, 95.0}};
-  EXPECT_EQ(mission::moduleParams(reasoner.evaluate(s)).navigator.motion_planner, robot::MotionPlanner::Coarse);
+  EXPECT_EQ(mission::moduleParams(reasoner.evaluate(s)).navigator.motion_planner,
+            robot::MotionPlanner::Coarse);
   ASSERT_TRUE(reasoner.load(kContextFree).ok);
   s.stalls = {{98.0, std::nullopt}};
   const auto f = mission::moduleParams(reasoner.evaluate(s));

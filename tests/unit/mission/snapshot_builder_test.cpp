@@ -18,9 +18,10 @@ std::shared_ptr<const world::AprioriMap> tinyMap() {
   g.geometry.height = 4;
   g.geometry.resolution_m = 1.0;
   g.data.assign(16, -1);
-  world::GridLayer<world::Mobility> m{g.geometry, std::vector<world::Mobility>(16, world::Mobility::Easy)};
-  world::GridLayer<world::VictimDifficulty> v{g.geometry,
-                                              std::vector<world::VictimDifficulty>(16, world::VictimDifficulty::Easy)};
+  world::GridLayer<world::Mobility> m{g.geometry,
+                                      std::vector<world::Mobility>(16, world::Mobility::Easy)};
+  world::GridLayer<world::VictimDifficulty> v{
+      g.geometry, std::vector<world::VictimDifficulty>(16, world::VictimDifficulty::Easy)};
   return std::make_shared<const world::AprioriMap>(g, m, v, std::vector<world::CommPoint>{});
 }
 
