@@ -23,7 +23,6 @@
             cycle/3,                   % +Module, +Why, -Decisions
             frontier_cycle/4,          % +Module, +Why, +FrontierIds, -Decisions
             bounded_call/3,            % :Goal, +InferenceLimit, +Token
-            full_cycle/5,              % +Module, +Why, +FrontierIds, -Decisions, -FrontierDecisions
             fast_cycle/4,              % +Module, +FrontierIds, -Decisions, -FrontierDecisions
             code_cycle/4,              % +Module, +FrontierIds, -Codes, -FrontierCodes
             code_frontier_cycle/3,     % +Module, +FrontierIds, -FrontierCodes
@@ -798,14 +797,12 @@ bindings(Vs, S) :-
 %   Asks every per-frontier parameter for each frontier, with frontier(F) bound.
 %   Decisions is a list of f(Id, [d(Param, Value, Line, Bindings), ...]).
 frontier_cycle(M, Why, Ids, Ds) :-
-    frontier_each(Ids, M, Why, Ds),
+    M:'$ctxsar_frontiers'(Ids, Ds0),
+    maplist(frontier_bindings(Why), Ds0, Ds),
     b_setval(ctxsar_frontier, none).
 
-frontier_each([], _, _, []).
-frontier_each([F|Fs], M, Why, [f(F, D)|Ds]) :-
-    M:'$ctxsar_frontiers'([F], [f(F, D0)]),
-    maplist(with_bindings(Why), D0, D),
-    frontier_each(Fs, M, Why, Ds).
+frontier_bindings(Why, f(F, D0), f(F, D)) :-
+    maplist(with_bindings(Why), D0, D).
 
 %   generate_cycle(+M): compiles, into the rule module, the cycle for its rules:
 %
@@ -887,12 +884,6 @@ abort_cycle(Token, Seconds) :-
     ;   true
     ).
 
-%!  full_cycle(+Module, +Why, +FrontierIds, -Decisions, -FrontierDecisions) is det.
-%   One context cycle: cycle/3, then frontier_cycle/4 for the given frontiers.
-full_cycle(M, Why, Ids, Ds, Fs) :-
-    cycle(M, Why, Ds),
-    (   Ids == [] -> Fs = [] ; frontier_cycle(M, Why, Ids, Fs) ).
-
 %!  code_cycle(+Module, +FrontierIds, -Codes, -FrontierCodes) is det.
 %   The C++ bridge's cycle: Codes is r(C1, ..., Cn), one decision_code/4 per per-cycle
 %   parameter in schema order; FrontierCodes a list with one r(...) per frontier, or one
@@ -910,7 +901,7 @@ code_frontier_cycle(M, Ids, Fs) :-
     b_setval(ctxsar_frontier, none).
 
 %!  fast_cycle(+Module, +FrontierIds, -Decisions, -FrontierDecisions) is det.
-%   The C++ bridge's cycle when bindings are asked for (--why): as full_cycle/5, with the raw
+%   The C++ bridge's cycle when bindings are asked for (--why): as cycle/3 and frontier_cycle/4, with the raw
 %   binding lists (Name=Value pairs) left in Decisions for the caller to print.
 fast_cycle(M, [], Ds, []) :- !,
     M:'$ctxsar_cycle'(Ds).
