@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -642,17 +643,26 @@ GeneratedWorld WorldGenerator::generate() const {
   return GeneratedWorld{std::move(truth), std::move(apriori), o.seed, description};
 }
 
+namespace {
+
+// The cells whose centres lie in the square block [x0, x0 + side) x [y0, y0 + side), clipped to
+// the grid: {ix0, iy0, ix1, iy1}, the upper bounds exclusive.
+std::array<int, 4> blockCells(const GridGeometry& g, double x0_m, double y0_m, double side_m) {
+  const double res = g.resolution_m;
+  auto first = [res](double v, double origin) { return static_cast<int>(std::ceil((v - origin) / res - 0.5)); };
+  return {std::max(0, first(x0_m, g.origin_x_m)), std::max(0, first(y0_m, g.origin_y_m)),
+          std::min(g.width, first(x0_m + side_m, g.origin_x_m)),
+          std::min(g.height, first(y0_m + side_m, g.origin_y_m))};
+}
+
+}  // namespace
+
 world::Mobility WorldGenerator::trueMobility(const World& w, double x0_m, double y0_m,
                                              double side_m) {
   const GridGeometry& g = w.geometry();
   const Terrain& tr = w.terrain();
   const double res = g.resolution_m;
-  const int ix0 = std::max(0, static_cast<int>(std::ceil((x0_m - g.origin_x_m) / res - 0.5)));
-  const int iy0 = std::max(0, static_cast<int>(std::ceil((y0_m - g.origin_y_m) / res - 0.5)));
-  const int ix1 =
-      std::min(g.width, static_cast<int>(std::ceil((x0_m + side_m - g.origin_x_m) / res - 0.5)));
-  const int iy1 =
-      std::min(g.height, static_cast<int>(std::ceil((y0_m + side_m - g.origin_y_m) / res - 0.5)));
+  const auto [ix0, iy0, ix1, iy1] = blockCells(g, x0_m, y0_m, side_m);
   int floor_cells = 0;
   double rough_sum = 0.0, max_step_m = 0.0;
   bool hole = false;
@@ -683,13 +693,7 @@ world::VictimDifficulty WorldGenerator::trueVictimDifficulty(const World& w, dou
                                                              double y0_m, double side_m) {
   const GridGeometry& g = w.geometry();
   const Terrain& tr = w.terrain();
-  const double res = g.resolution_m;
-  const int ix0 = std::max(0, static_cast<int>(std::ceil((x0_m - g.origin_x_m) / res - 0.5)));
-  const int iy0 = std::max(0, static_cast<int>(std::ceil((y0_m - g.origin_y_m) / res - 0.5)));
-  const int ix1 =
-      std::min(g.width, static_cast<int>(std::ceil((x0_m + side_m - g.origin_x_m) / res - 0.5)));
-  const int iy1 =
-      std::min(g.height, static_cast<int>(std::ceil((y0_m + side_m - g.origin_y_m) / res - 0.5)));
+  const auto [ix0, iy0, ix1, iy1] = blockCells(g, x0_m, y0_m, side_m);
   int floor_cells = 0;
   double rough_sum = 0.0;
   for (int iy = iy0; iy < iy1; ++iy)
