@@ -27,8 +27,9 @@ struct MissionOptions {
   std::uint64_t seed = 1;            ///< seeds the simulator and the navigator
   double s_step_s = 0.1;             ///< the S loop's period (the simulator's dt)
   double context_period_s = 1.0;     ///< the context loop's period, simulated seconds
-  /// 0: as fast as possible, the context loop stepped in simulated time (deterministic). Other
-  /// values are not implemented yet (run() throws ctxsar::InputError).
+  /// 0: as fast as possible, the context loop stepped in simulated time (deterministic). This is
+  /// the only mode: validate() refuses any other value with ctxsar::InputError, since the
+  /// threaded real-time context loop (issue 5) does not exist.
   double realtime = 0.0;
   std::filesystem::path out_dir;  ///< empty: nothing is written
   /// Throws ctxsar::InputError naming the first bad field.
