@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -85,6 +86,36 @@ json decisionsJson(const context::Decisions& ds) {
   return out;
 }
 
+/// Appends to decisions.jsonl the per-cycle parameters whose value changed from `before` to
+/// `after` (a cycle's outcome), one {"type": "change", ...} line each; a failed cycle gets one
+/// {"type": "cycle_error", ...} line. Returns the number of change lines.
+std::size_t logChanges(std::ostream* out, const context::Decisions& before,
+                       const context::Decisions& after, bool ok, const std::string& error) {
+  std::size_t n = 0;
+  if (!ok && out) {
+    json j;
+    j["type"] = "cycle_error";
+    j["t"] = after.time_s;
+    j["error"] = error;
+    *out << j.dump() << std::endl;
+  }
+  for (const auto& d : after.params) {
+    const context::Decision* old = before.find(after.spec(d).name);
+    if (old && old->value == d.value) continue;
+    ++n;
+    if (!out) continue;
+    json j;
+    j["type"] = "change";
+    j["t"] = after.time_s;
+    j["param"] = after.spec(d).name;
+    j["old"] = old ? json(before.value(*old).symbol) : json(nullptr);
+    j["new"] = after.value(d).symbol;
+    j["rule"] = after.ruleOf(d);
+    *out << j.dump() << std::endl;
+  }
+  return n;
+}
+
 bool sameNav(const robot::NavigatorParams& a, const robot::NavigatorParams& b) {
   return a.motion_planner == b.motion_planner && a.max_speed_mps == b.max_speed_mps &&
          a.max_jog_radps == b.max_jog_radps;
@@ -124,7 +155,12 @@ std::string MissionSummary::toJson() const {
   for (const auto& [t, a] : explored_m2) e[std::to_string(t)] = a;
   j["explored_m2"] = e;
   j["explored_final_m2"] = explored_final_m2;
+  json tl = json::array();
+  for (const auto& [t, a] : explored_timeline) tl.push_back({t, a});
+  j["explored_timeline"] = tl;
+  j["victims_detected"] = victims_detected;
   j["victims_photographed"] = victims_photographed;
+  j["victims_reported"] = victims_reported;
   j["victims_confirmed"] = victims_confirmed;
   j["photos_taken"] = photos_taken;
   j["time_to_live_s"] = time_to_live_s;
@@ -136,6 +172,8 @@ std::string MissionSummary::toJson() const {
   j["battery"] = battery;
   j["cycles"] = cycles;
   j["failed_cycles"] = failed_cycles;
+  j["parameter_changes"] = parameter_changes;
+  j["wall_s"] = wall_s;
   return j.dump(2);
 }
 
@@ -439,13 +477,18 @@ MissionSummary Mission::run() {
   Impl& m = *impl_;
   if (m.ran) throw LogicError("Mission::run: a mission runs once");
   m.ran = true;
-  std::ofstream jsonl;
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::ofstream jsonl, changes;
   if (!m.opt.out_dir.empty()) {
     std::error_code ec;
     fs::create_directories(m.opt.out_dir, ec);
     jsonl.open(m.opt.out_dir / "snapshots.jsonl", std::ios::trunc);
-    if (ec || !jsonl) throw InputError(m.opt.out_dir.string(), 0, "cannot write the output folder");
+    changes.open(m.opt.out_dir / "decisions.jsonl", std::ios::trunc);
+    if (ec || !jsonl || !changes)
+      throw InputError(m.opt.out_dir.string(), 0, "cannot write the output folder");
   }
+  std::ostream* changes_out = changes.is_open() ? &changes : nullptr;
+  std::set<int> reported;
 
   MissionSummary sum;
   sum.seed = m.opt.seed;
@@ -478,7 +521,11 @@ MissionSummary Mission::run() {
       m.perceive(out);
       for (int c : kCheckpoints)
         if (k == std::lround(c / dt)) sum.explored_m2[c] = m.mapper->knownAreaM2();
+      if (m.sim->inComm()) reported.insert(m.victims.photographedIds().begin(),
+                                           m.victims.photographedIds().end());
     }
+    if (k % std::max(1L, std::lround(kTimelinePeriodS / dt)) == 0)
+      sum.explored_timeline.emplace_back(t, m.mapper->knownAreaM2());
     const bool alive = m.sim->alive();
     const bool cycle_now = k % cycle_every == 0;
     if (alive) cmd = m.control(t, cycle_now);
@@ -493,6 +540,7 @@ MissionSummary Mission::run() {
       if (!r.ok) ++sum.failed_cycles;
       if (jsonl.is_open())
         jsonl << cycleRecordJson(*snap, r.decisions) << std::endl;  // flushed per line
+      sum.parameter_changes += logChanges(changes_out, m.in_force, r.decisions, r.ok, r.error);
       pending = CycleRecord{snap, r.decisions, r.ok, r.error, {}};
     }
     if (!alive || k >= steps) break;
@@ -508,8 +556,12 @@ MissionSummary Mission::run() {
   for (int c : kCheckpoints)
     if (c <= m.opt.duration_s + 1e-9 && !sum.explored_m2.contains(c))
       sum.explored_m2[c] = sum.explored_final_m2;
+  if (sum.explored_timeline.empty() || sum.explored_timeline.back().first < t)
+    sum.explored_timeline.emplace_back(t, sum.explored_final_m2);
+  sum.victims_detected = m.victims.confirmedCount();
   sum.victims_photographed = m.victims.victimsPhotographed();
-  sum.victims_confirmed = m.victims.confirmedCount();
+  sum.victims_reported = reported.size();
+  sum.victims_confirmed = sum.victims_detected;
   sum.photos_taken = m.victims.photosTaken();
   sum.alive = m.sim->alive();
   sum.fate = fateName(m.sim->fate());
@@ -518,6 +570,7 @@ MissionSummary Mission::run() {
   sum.stalls = m.sim->stalls().size();
   sum.distance_m = m.sim->distanceTravelled();
   sum.battery = m.sim->battery();
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (!m.opt.out_dir.empty()) {
     std::ofstream s(m.opt.out_dir / "summary.json", std::ios::trunc);
     s << sum.toJson() << "\n";

@@ -17,6 +17,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace ctxsar::mission {
 
@@ -45,6 +47,9 @@ struct CycleRecord {
   ModuleParams applied;  ///< read back from the modules once the decisions were applied
 };
 
+/// Period of MissionSummary::explored_timeline (simulated seconds).
+inline constexpr double kTimelinePeriodS = 10.0;
+
 /// The outcome of run().
 struct MissionSummary {
   std::uint64_t seed = 0;
@@ -56,8 +61,15 @@ struct MissionSummary {
   /// reached or outlived (a dead robot's map stays as it was).
   std::map<int, double> explored_m2;
   double explored_final_m2 = 0.0;
+  /// (t_s, explored m²) every kTimelinePeriodS of simulated time, from t = 0 to the end.
+  std::vector<std::pair<double, double>> explored_timeline;
+  /// Confirmed detections (the robot's count; false positives included, as a robot would).
+  std::size_t victims_detected = 0;
   std::size_t victims_photographed = 0;
-  std::size_t victims_confirmed = 0;
+  /// Photographed victims whose photo reached a communication station: the robot was within a
+  /// station's range at some step after the photo.
+  std::size_t victims_reported = 0;
+  std::size_t victims_confirmed = 0;  ///< = victims_detected (kept for older scripts)
   std::size_t photos_taken = 0;
   double time_to_live_s = 0.0;  ///< the onset of the fatal hazard, or end_time_s if it survived
   bool alive = true;
@@ -68,6 +80,8 @@ struct MissionSummary {
   double battery = 1.0;
   std::size_t cycles = 0;
   std::size_t failed_cycles = 0;
+  std::size_t parameter_changes = 0;  ///< lines of type "change" in decisions.jsonl
+  double wall_s = 0.0;                ///< wall-clock time of run() (reported, never used)
   /// One JSON object (the shape of summary.json).
   std::string toJson() const;
 };
@@ -86,8 +100,8 @@ class Mission {
   /// Called after every context cycle, on run()'s thread.
   void onCycle(std::function<void(const CycleRecord&)> callback);
 
-  /// Runs the mission to its end and writes snapshots.jsonl and summary.json to out_dir (each
-  /// line flushed as written). Call once. Throws ctxsar::InputError when out_dir cannot be
+  /// Runs the mission to its end and writes snapshots.jsonl, decisions.jsonl and summary.json
+  /// to out_dir (each line flushed as written). Call once. Throws ctxsar::InputError when out_dir cannot be
   /// written.
   MissionSummary run();
 

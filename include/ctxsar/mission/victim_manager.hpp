@@ -62,6 +62,7 @@ class VictimManager {
   std::optional<int> currentVictim() const { return current_; }
   /// Detection ids of which at least one photo showed a victim.
   std::size_t victimsPhotographed() const { return photographed_.size(); }
+  const std::set<int>& photographedIds() const { return photographed_; }
   std::size_t photosTaken() const { return photos_taken_; }
   std::size_t confirmedCount() const;
 
