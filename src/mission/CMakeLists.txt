@@ -1,4 +1,6 @@
 # The mission: the S loop and the context loop over the simulator (docs/mission.md).
+# cairo draws the mission's pictures (map.png); it stays private.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 ctxsar_library(mission
   SOURCES
     snapshot_builder.cpp
@@ -6,5 +8,6 @@ ctxsar_library(mission
     module_params.cpp
     victim_manager.cpp
     mission.cpp
+    map_picture.cpp
   PUBLIC_LINKS ctxsar::context ctxsar::robot ctxsar::sim ctxsar::world ctxsar::core
-  PRIVATE_LINKS nlohmann_json::nlohmann_json)
+  PRIVATE_LINKS nlohmann_json::nlohmann_json PkgConfig::CAIRO)

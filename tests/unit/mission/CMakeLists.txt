@@ -6,4 +6,7 @@ if(TARGET ctxsar_mission)
   # The determinism test runs `ctxsar run` twice (one mission per process, DESIGN §1).
   target_compile_definitions(mission_mission_test PRIVATE CTXSAR_BINARY="$<TARGET_FILE:ctxsar>")
   add_dependencies(mission_mission_test ctxsar)
+  # The pictures are read back with cairo and checked pixel by pixel.
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+  ctxsar_test(mission_map_picture_test SOURCES map_picture_test.cpp LINKS ctxsar::mission PkgConfig::CAIRO)
 endif()
