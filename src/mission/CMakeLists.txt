@@ -1,5 +1,5 @@
 # The mission: the S loop and the context loop over the simulator (docs/mission.md).
-# cairo draws the mission's pictures (map.png); it stays private.
+# cairo draws the mission's pictures (map.png, the parameter timeline); it stays private.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 ctxsar_library(mission
   SOURCES
@@ -9,5 +9,6 @@ ctxsar_library(mission
     victim_manager.cpp
     mission.cpp
     map_picture.cpp
+    parameter_timeline.cpp
   PUBLIC_LINKS ctxsar::context ctxsar::robot ctxsar::sim ctxsar::world ctxsar::core
   PRIVATE_LINKS nlohmann_json::nlohmann_json PkgConfig::CAIRO)

@@ -9,4 +9,5 @@ if(TARGET ctxsar_mission)
   # The pictures are read back with cairo and checked pixel by pixel.
   pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
   ctxsar_test(mission_map_picture_test SOURCES map_picture_test.cpp LINKS ctxsar::mission PkgConfig::CAIRO)
+  ctxsar_test(mission_parameter_timeline_test SOURCES parameter_timeline_test.cpp LINKS ctxsar::mission PkgConfig::CAIRO)
 endif()
