@@ -3,7 +3,7 @@ file(GLOB CTXSAR_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_executable(ctxsar ${CTXSAR_APP_SOURCES})
 target_link_libraries(ctxsar PRIVATE ctxsar::context CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(TARGET ctxsar_experiment)
-  target_link_libraries(ctxsar PRIVATE ctxsar::experiment)
+  target_link_libraries(ctxsar PRIVATE ctxsar::experiment ctxsar::experiment_campaign)
 endif()
 if(TARGET ctxsar_mission)
   target_link_libraries(ctxsar PRIVATE ctxsar::mission)

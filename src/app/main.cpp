@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   ctxsar::app::registerRulesCommands(app, run);
   ctxsar::app::registerStatsCommand(app, run);
   ctxsar::app::registerRunCommand(app, run);
+  ctxsar::app::registerExperimentCommand(app, run);
 
   try {
     app.parse(argc, argv);

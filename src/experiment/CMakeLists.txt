@@ -8,3 +8,15 @@ ctxsar_library(experiment
     ${CMAKE_CURRENT_SOURCE_DIR}/sample_file.cpp
   PUBLIC_LINKS ctxsar::core nlohmann_json::nlohmann_json
   PRIVATE_LINKS Boost::boost)
+
+# Running an experiment and writing its outputs (campaign.hpp, report.hpp, figures.hpp). A
+# separate target, not exported: it draws with cairo (a private dependency that a robot project
+# using find_package(ctxsar) should not need) and runs the ctxsar binary.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_library(ctxsar_experiment_campaign STATIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/campaign.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/report.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/figures.cpp)
+add_library(ctxsar::experiment_campaign ALIAS ctxsar_experiment_campaign)
+target_link_libraries(ctxsar_experiment_campaign PUBLIC ctxsar::experiment PRIVATE PkgConfig::CAIRO)
+ctxsar_target_defaults(ctxsar_experiment_campaign)

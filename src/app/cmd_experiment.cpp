@@ -1,0 +1,185 @@
+// `ctxsar experiment`: the paper's experiment (Tables 5 and 6), every mission in its own
+// `ctxsar run` process; `ctxsar experiment merge`: one report from several shards.
+// docs/experiments.md describes the outputs.
+
+#include "commands.hpp"
+
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/experiment/campaign.hpp>
+#include <ctxsar/experiment/report.hpp>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace ctxsar::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitInterrupted = 130;
+
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void onStopSignal(int) { g_stop.store(true); }
+
+struct ExperimentArgs {
+  std::size_t runs = 10;
+  std::size_t jobs = 0;  // 0: hardware concurrency
+  std::string world, rules_context, rules_free;
+  double duration_s = 900.0;
+  std::uint64_t seed = 1;
+  std::string out = "out/experiment";
+  std::string shard;
+};
+
+struct MergeArgs {
+  std::vector<std::string> dirs;
+  std::string out;
+};
+
+/// A shipped path: as given when it exists relative to the working directory, else in the
+/// source tree (as `ctxsar run` resolves its defaults).
+fs::path shipped(const std::string& rel) {
+  if (fs::exists(rel)) return rel;
+#ifdef CTXSAR_APP_SOURCE_DIR
+  const fs::path in_tree = fs::path(CTXSAR_APP_SOURCE_DIR) / rel;
+  if (fs::exists(in_tree)) return in_tree;
+#endif
+  return rel;
+}
+
+std::string clock(double s) {
+  if (s < 0) return "?";
+  const long t = static_cast<long>(s + 0.5);
+  char buf[32];
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+  }
+  return buf;
+}
+
+void installStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+int runExperiment(const ExperimentArgs& a) {
+  experiment::CampaignOptions o;
+  o.runs = a.runs;
+  o.jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
+  o.world = a.world.empty() ? shipped("maps/german_open_2008") : fs::path(a.world);
+  o.rules_context =
+      a.rules_context.empty() ? shipped("prolog/rules/context.pl") : fs::path(a.rules_context);
+  o.rules_free =
+      a.rules_free.empty() ? shipped("prolog/rules/context_free.pl") : fs::path(a.rules_free);
+  o.duration_s = a.duration_s;
+  o.first_seed = a.seed;
+  o.out_dir = a.out;
+  if (!a.shard.empty()) std::tie(o.shard_index, o.shard_count) = experiment::parseShard(a.shard);
+  std::error_code ec;
+  o.executable = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw InputError("/proc/self/exe", 0, "cannot find the ctxsar binary: " + ec.message());
+  experiment::Campaign campaign(o);  // validates: bad input exits 2 before anything runs
+
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  installStopHandlers();
+  const experiment::CampaignResult r = campaign.run(g_stop, [tty](const experiment::Progress& p) {
+    if (!tty) return;
+    std::fprintf(stderr, "\r\033[Kruns %zu/%zu done, %zu running", p.done, p.total, p.running);
+    if (p.failed > 0) std::fprintf(stderr, ", %zu failed", p.failed);
+    std::fprintf(stderr, ", ETA %s", clock(p.eta_s).c_str());
+    std::fflush(stderr);
+  });
+  if (tty) std::fprintf(stderr, "\r\033[K");
+  experiment::writeOutputs(r.data, o.out_dir);
+
+  const std::size_t total = experiment::planRuns(o).size();
+  const std::size_t done = r.data.context.size() + r.data.context_free.size();
+  std::fprintf(stderr,
+               "experiment: %zu/%zu runs done (%zu already done before), %zu failed, %s wall%s -> "
+               "%s\n",
+               done, total, r.skipped, r.data.failed.size(), clock(r.wall_s).c_str(),
+               r.interrupted ? ", interrupted (run the same command to resume)" : "",
+               (o.out_dir / "report.md").c_str());
+  for (const experiment::FailedRun& f : r.data.failed) {
+    std::fprintf(stderr, "  failed: %s seed %llu (%s %d): %s\n", f.system.c_str(),
+                 static_cast<unsigned long long>(f.seed), f.signal ? "signal" : "exit",
+                 f.signal ? f.signal : f.exit_code, f.stderr_tail.c_str());
+  }
+  if (r.interrupted) return kExitInterrupted;
+  return r.data.failed.empty() ? kExitOk : kExitCheckFailed;
+}
+
+int runMerge(const MergeArgs& a) {
+  std::vector<fs::path> dirs(a.dirs.begin(), a.dirs.end());
+  const experiment::ExperimentData d = experiment::mergeExperiments(dirs);
+  experiment::writeOutputs(d, a.out);
+  std::fprintf(stderr, "experiment merge: %zu folders, %zu + %zu runs, %zu failed -> %s\n",
+               dirs.size(), d.context.size(), d.context_free.size(), d.failed.size(),
+               (fs::path(a.out) / "report.md").c_str());
+  return d.failed.empty() ? kExitOk : kExitCheckFailed;
+}
+
+}  // namespace
+
+void registerExperimentCommand(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<ExperimentArgs>();
+  auto* e = app.add_subcommand(
+      "experiment",
+      "The paper's experiment: N missions per system (context.pl vs context_free.pl) on the same "
+      "seeds, each in its own process; report.md, summary.json, runs.csv and figures in --out");
+  e->footer(
+      "Resume: run the same command again; finished runs (summary.json present) are skipped.\n"
+      "Exit codes: 0 every run finished, 1 a run failed (listed in report.md), 2 bad input or\n"
+      "usage, 130 interrupted (SIGINT/SIGTERM; partial report written). docs/experiments.md.");
+  e->add_option("--runs", args->runs, "missions per system (seed pairs)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  e->add_option("--jobs", args->jobs, "missions at once (default: the number of cores)")
+      ->check(CLI::PositiveNumber);
+  e->add_option("--world", args->world, "world folder (default maps/german_open_2008)");
+  e->add_option("--rules-context", args->rules_context,
+                "rules of the context-based system (default prolog/rules/context.pl)");
+  e->add_option("--rules-free", args->rules_free,
+                "rules of the context-free system (default prolog/rules/context_free.pl)");
+  e->add_option("--duration", args->duration_s, "simulated seconds per mission")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  e->add_option("--seed", args->seed, "seed of run 1; run i uses seed S0 + i - 1")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  e->add_option("--out", args->out, "output folder")->capture_default_str();
+  e->add_option("--shard", args->shard,
+                "run only shard I of N (1-based): seed pairs i with (i - 1) mod N = I - 1");
+
+  auto margs = std::make_shared<MergeArgs>();
+  auto* m = e->add_subcommand("merge", "Combine the outputs of several experiments (shards) into one report");
+  m->add_option("DIR", margs->dirs, "experiment output folders (each with summary.json and runs/)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  m->add_option("--out", margs->out, "output folder of the merged report")->required();
+  m->footer("Exit codes: 0 success, 1 a merged run had failed, 2 bad input (e.g. shards with\n"
+            "different world, rules or duration).");
+  m->callback([&run, margs] { run = [margs] { return runMerge(*margs); }; });
+  e->callback([&run, args, m] {
+    if (m->parsed()) return;
+    run = [args] { return runExperiment(*args); };
+  });
+}
+
+}  // namespace ctxsar::app

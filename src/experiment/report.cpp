@@ -1,0 +1,629 @@
+// The experiment's outputs: runs.csv, summary.json, report.md (docs/experiments.md).
+
+#include <ctxsar/experiment/report.hpp>
+
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/experiment/figures.hpp>
+#include <ctxsar/experiment/stats_json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace ctxsar::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const json& need(const json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) {
+    throw InputError(where, 0, std::string("missing key \"") + key + "\"");
+  }
+  return j.at(key);
+}
+
+double needNumber(const json& j, const char* key, const std::string& where) {
+  const json& v = need(j, key, where);
+  if (!v.is_number()) throw InputError(where, 0, std::string("\"") + key + "\" must be a number");
+  return v.get<double>();
+}
+
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::vector<double> values(const std::vector<RunRecord>& runs, auto&& field) {
+  std::vector<double> v;
+  v.reserve(runs.size());
+  for (const RunRecord& r : runs) v.push_back(field(r));
+  return v;
+}
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return std::nan("");
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+double meanAbsDev(const std::vector<double>& v) {
+  if (v.empty()) return std::nan("");
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += std::abs(x - m);
+  return s / static_cast<double>(v.size());
+}
+
+/// "6305.43 (±973.07)", the paper's Average row.
+std::string meanMad(const std::vector<double>& v, int decimals) {
+  if (v.empty()) return "–";
+  return fixed(mean(v), decimals) + " (±" + fixed(meanAbsDev(v), decimals) + ")";
+}
+
+/// The statistics of two samples, or null with a reason when they cannot be computed.
+json statsOrNote(const std::vector<double>& a, const std::vector<double>& b,
+                 const LillieforsOptions& options, std::string* note) {
+  try {
+    return toJson(compareSamples(a, b, options));
+  } catch (const InputError& e) {
+    *note = e.message() + " (context " + std::to_string(a.size()) +
+            " runs, context-free " + std::to_string(b.size()) + " runs)";
+    return nullptr;
+  }
+}
+
+json runJson(const RunRecord& r) {
+  json e = json::object();
+  for (const auto& [t, a] : r.explored_m2) e[std::to_string(t)] = a;
+  json timeline = json::array();
+  for (const auto& [t, a] : r.explored_timeline) timeline.push_back({t, a});
+  return {{"seed", r.seed},
+          {"explored_m2", e},
+          {"explored_final_m2", r.explored_final_m2},
+          {"explored_timeline", timeline},
+          {"victims_photographed", r.victims_photographed},
+          {"victims_reported", r.victims_reported},
+          {"time_to_live_s", r.time_to_live_s},
+          {"stalled", r.stalled},
+          {"fate", r.fate},
+          {"distance_m", r.distance_m},
+          {"wall_s", r.wall_s}};
+}
+
+std::string checkpointLabel(int t) { return std::to_string(t / 60) + " min"; }
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+/// A cell of the Table 5 analog: the area at checkpoint t, "(stalled)" when the run's unsolvable
+/// stall happened by then.
+std::string areaCell(const RunRecord& r, int t) {
+  const auto it = r.explored_m2.find(t);
+  if (it == r.explored_m2.end()) return "–";
+  std::string s = fixed(it->second, 2);
+  if (r.stalled && r.time_to_live_s <= t + 1e-9) s += " (stalled)";
+  return s;
+}
+
+const RunRecord* bySeed(const std::vector<RunRecord>& runs, std::uint64_t seed) {
+  for (const RunRecord& r : runs) {
+    if (r.seed == seed) return &r;
+  }
+  return nullptr;
+}
+
+void table5(std::ostream& out, const std::vector<RunRecord>& c, const std::vector<RunRecord>& nc,
+            const std::vector<int>& checkpoints, const char* c_name, const char* nc_name) {
+  std::vector<std::uint64_t> seeds;
+  for (const auto* runs : {&c, &nc}) {
+    for (const RunRecord& r : *runs) seeds.push_back(r.seed);
+  }
+  std::sort(seeds.begin(), seeds.end());
+  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+
+  out << "| seed |";
+  for (const char* sys : {c_name, nc_name}) {
+    for (int t : checkpoints) out << " " << sys << " " << checkpointLabel(t) << " |";
+    out << " " << sys << " final | " << sys << " victims |";
+  }
+  out << "\n|---|";
+  for (int k = 0; k < 2; ++k) {
+    for (std::size_t i = 0; i < checkpoints.size() + 2; ++i) out << "---:|";
+  }
+  out << "\n";
+  for (std::uint64_t seed : seeds) {
+    out << "| " << seed << " |";
+    for (const auto* runs : {&c, &nc}) {
+      const RunRecord* r = bySeed(*runs, seed);
+      for (int t : checkpoints) out << " " << (r ? areaCell(*r, t) : "–") << " |";
+      if (r) {
+        std::string fin = fixed(r->explored_final_m2, 2);
+        if (r->stalled) fin += " (stalled)";
+        out << " " << fin << " | " << r->victims_photographed << " |";
+      } else {
+        out << " – | – |";
+      }
+    }
+    out << "\n";
+  }
+  out << "| **average (± MAD)** |";
+  for (const auto* runs : {&c, &nc}) {
+    for (int t : checkpoints) {
+      out << " " << meanMad(values(*runs, [t](const RunRecord& r) { return r.explored_m2.at(t); }), 2)
+          << " |";
+    }
+    out << " " << meanMad(values(*runs, [](const RunRecord& r) { return r.explored_final_m2; }), 2)
+        << " | "
+        << meanMad(values(*runs,
+                          [](const RunRecord& r) { return double(r.victims_photographed); }),
+                   2)
+        << " |";
+  }
+  out << "\n";
+}
+
+void statsBlock(std::ostream& out, const json& s) {
+  out << "| | context | context-free |\n|---|---:|---:|\n";
+  const json& a = s.at("a");
+  const json& b = s.at("b");
+  auto num = [](const json& v, int d) { return v.is_number() ? fixed(v.get<double>(), d) : "n/a"; };
+  out << "| n | " << a.at("n") << " | " << b.at("n") << " |\n";
+  out << "| mean (m²) | " << num(a.at("mean"), 2) << " | " << num(b.at("mean"), 2) << " |\n";
+  out << "| mean absolute deviation | " << num(a.at("mad"), 2) << " | " << num(b.at("mad"), 2)
+      << " |\n";
+  out << "| standard deviation (n − 1) | " << num(a.at("sd"), 2) << " | " << num(b.at("sd"), 2)
+      << " |\n";
+  out << "| Lilliefors p (Monte Carlo) | " << num(a.at("lilliefors_p"), 4) << " | "
+      << num(b.at("lilliefors_p"), 4) << " |\n";
+  out << "| Lilliefors p (capped at 0.5, as MATLAB) | "
+      << num(a.at("lilliefors").at("p_capped"), 4) << " | "
+      << num(b.at("lilliefors").at("p_capped"), 4) << " |\n";
+  const json& ga = a.at("grubbs");
+  const json& gb = b.at("grubbs");
+  out << "| Grubbs candidate (run #, value) | " << ga.at("index") << ", "
+      << num(ga.at("value"), 2) << " | " << gb.at("index") << ", " << num(gb.at("value"), 2)
+      << " |\n";
+  out << "| Grubbs G | " << num(ga.at("G"), 4) << " | " << num(gb.at("G"), 4) << " |\n";
+  out << "| Grubbs U | " << num(ga.at("U"), 4) << " | " << num(gb.at("U"), 4) << " |\n";
+  out << "| Grubbs p (one-sided) | " << num(ga.at("p"), 4) << " | " << num(gb.at("p"), 4)
+      << " |\n\n";
+  out << "| Welch's t-test, context vs context-free | t | df | p (two-sided) |\n|---|---:|---:|---:|\n";
+  for (const char* key : {"welch", "welch_trimmed"}) {
+    const json& w = s.at(key);
+    out << "| " << (std::string(key) == "welch" ? "full samples" : "without each Grubbs candidate")
+        << " | " << num(w.at("t"), 4) << " | " << num(w.at("df"), 3) << " | " << num(w.at("p"), 4)
+        << " |\n";
+  }
+  out << "\n";
+}
+
+RunRecord paperRun(std::uint64_t i, double a5, double a10, double a15, int victims,
+                   int stalled_at) {
+  RunRecord r;
+  r.seed = i;
+  r.explored_m2 = {{300, a5}, {600, a10}, {900, a15}};
+  r.explored_final_m2 = a15;
+  r.victims_photographed = victims;
+  r.stalled = stalled_at > 0;
+  r.time_to_live_s = stalled_at > 0 ? stalled_at : 900.0;
+  r.fate = r.stalled ? "stalled" : "alive";
+  r.duration_s = 900.0;
+  return r;
+}
+
+}  // namespace
+
+RunRecord readRunSummary(const fs::path& summary_json) {
+  const std::string where = summary_json.string();
+  std::ifstream in(summary_json);
+  if (!in) throw InputError(where, 0, "cannot open the run summary");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(where, 0, std::string("not JSON: ") + e.what());
+  }
+  RunRecord r;
+  try {
+    const json& seed = need(j, "seed", where);
+    if (!seed.is_number_unsigned()) throw InputError(where, 0, "\"seed\" must be an unsigned integer");
+    r.seed = seed.get<std::uint64_t>();
+    for (const auto& [k, v] : need(j, "explored_m2", where).items()) {
+      int t = 0;
+      if (std::sscanf(k.c_str(), "%d", &t) != 1 || !v.is_number()) {
+        throw InputError(where, 0, "\"explored_m2\" must map seconds to numbers, got \"" + k + "\"");
+      }
+      r.explored_m2[t] = v.get<double>();
+    }
+    r.explored_final_m2 = needNumber(j, "explored_final_m2", where);
+    for (const json& p : need(j, "explored_timeline", where)) {
+      if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+        throw InputError(where, 0, "\"explored_timeline\" must hold [t_s, m2] pairs");
+      }
+      r.explored_timeline.emplace_back(p[0].get<double>(), p[1].get<double>());
+    }
+    r.victims_photographed = static_cast<int>(needNumber(j, "victims_photographed", where));
+    r.victims_reported = static_cast<int>(needNumber(j, "victims_reported", where));
+    r.time_to_live_s = needNumber(j, "time_to_live_s", where);
+    const json& stalled = need(j, "stalled", where);
+    if (!stalled.is_boolean()) throw InputError(where, 0, "\"stalled\" must be true or false");
+    r.stalled = stalled.get<bool>();
+    const json& fate = need(j, "fate", where);
+    if (!fate.is_string()) throw InputError(where, 0, "\"fate\" must be a string");
+    r.fate = fate.get<std::string>();
+    r.distance_m = needNumber(j, "distance_m", where);
+    r.wall_s = j.contains("wall_s") && j["wall_s"].is_number() ? j["wall_s"].get<double>() : 0.0;
+    r.duration_s = needNumber(j, "duration_s", where);
+    if (j.contains("world") && j["world"].is_string()) r.world = j["world"];
+    if (j.contains("rules") && j["rules"].is_string()) r.rules = j["rules"];
+  } catch (const json::exception& e) {
+    throw InputError(where, 0, std::string("unexpected value: ") + e.what());
+  }
+  r.dir = summary_json.parent_path();
+  return r;
+}
+
+std::vector<int> commonCheckpoints(const ExperimentData& data) {
+  std::vector<int> out;
+  for (int t : kCheckpointsS) {
+    bool all = !data.context.empty() || !data.context_free.empty();
+    for (const auto* runs : {&data.context, &data.context_free}) {
+      for (const RunRecord& r : *runs) all = all && r.explored_m2.contains(t);
+    }
+    if (all) out.push_back(t);
+  }
+  return out;
+}
+
+std::pair<std::string, std::vector<double>> headlineSample(const std::vector<RunRecord>& runs,
+                                                           const std::vector<int>& checkpoints) {
+  if (checkpoints.empty()) {
+    return {"final", values(runs, [](const RunRecord& r) { return r.explored_final_m2; })};
+  }
+  const int t = checkpoints.back();
+  return {std::to_string(t), values(runs, [t](const RunRecord& r) { return r.explored_m2.at(t); })};
+}
+
+std::string runsCsv(const ExperimentData& data) {
+  std::ostringstream out;
+  out << "system,seed,explored_300,explored_600,explored_900,victims_photographed,"
+         "victims_reported,time_to_live_s,stalled,fate,distance_m,wall_s\n";
+  for (const auto& [system, runs] :
+       {std::pair{kContext, &data.context}, std::pair{kContextFree, &data.context_free}}) {
+    for (const RunRecord& r : *runs) {
+      out << system << "," << r.seed;
+      for (int t : kCheckpointsS) {
+        out << ",";
+        if (const auto it = r.explored_m2.find(t); it != r.explored_m2.end()) {
+          out << fixed(it->second, 2);
+        }
+      }
+      out << "," << r.victims_photographed << "," << r.victims_reported << ","
+          << fixed(r.time_to_live_s, 1) << "," << (r.stalled ? "true" : "false") << ","
+          << csvField(r.fate) << "," << fixed(r.distance_m, 2) << "," << fixed(r.wall_s, 3)
+          << "\n";
+    }
+  }
+  return out.str();
+}
+
+json summaryJson(const ExperimentData& data, const LillieforsOptions& options) {
+  json j;
+  for (const auto& [system, runs] :
+       {std::pair{kContext, &data.context}, std::pair{kContextFree, &data.context_free}}) {
+    json arr = json::array();
+    for (const RunRecord& r : *runs) arr.push_back(runJson(r));
+    j["systems"][system]["runs"] = arr;
+  }
+  const std::vector<int> checkpoints = commonCheckpoints(data);
+  const auto [label, a] = headlineSample(data.context, checkpoints);
+  const auto b = headlineSample(data.context_free, checkpoints).second;
+  std::string note;
+  j["stats"] = statsOrNote(a, b, options, &note);
+  j["stats_sample"] = label == "final" ? "explored_final_m2" : "explored_m2." + label;
+  if (!note.empty()) j["stats_note"] = note;
+
+  json by_cp = json::object();
+  for (int t : checkpoints) {
+    std::string n;
+    const auto sa = values(data.context, [t](const RunRecord& r) { return r.explored_m2.at(t); });
+    const auto sb =
+        values(data.context_free, [t](const RunRecord& r) { return r.explored_m2.at(t); });
+    by_cp[std::to_string(t)] = statsOrNote(sa, sb, options, &n);
+  }
+  j["stats_by_checkpoint"] = by_cp;
+  {
+    std::string n;
+    const auto victims = [](const RunRecord& r) { return double(r.victims_photographed); };
+    j["stats_victims"] =
+        statsOrNote(values(data.context, victims), values(data.context_free, victims), options, &n);
+    const auto ttl = [](const RunRecord& r) { return r.time_to_live_s; };
+    j["stats_time_to_live"] =
+        statsOrNote(values(data.context, ttl), values(data.context_free, ttl), options, &n);
+  }
+  const ExperimentSettings& s = data.settings;
+  j["settings"] = {{"world", s.world},
+                   {"rules_context", s.rules_context},
+                   {"rules_free", s.rules_free},
+                   {"duration_s", s.duration_s},
+                   {"seeds", s.seeds},
+                   {"runs", s.seeds.size()},
+                   {"shard", s.shard},
+                   {"checkpoints_s", checkpoints}};
+  json failed = json::array();
+  for (const FailedRun& f : data.failed) {
+    failed.push_back({{"system", f.system},
+                      {"seed", f.seed},
+                      {"exit_code", f.exit_code},
+                      {"signal", f.signal},
+                      {"stderr_tail", f.stderr_tail}});
+  }
+  j["failed"] = failed;
+  j["interrupted"] = data.interrupted;
+  return j;
+}
+
+std::pair<ExperimentSettings, std::vector<FailedRun>> settingsFromSummary(const json& summary,
+                                                                          const std::string& where) {
+  try {
+    const json& st = need(summary, "settings", where);
+    ExperimentSettings s;
+    s.world = need(st, "world", where).get<std::string>();
+    s.rules_context = need(st, "rules_context", where).get<std::string>();
+    s.rules_free = need(st, "rules_free", where).get<std::string>();
+    s.duration_s = needNumber(st, "duration_s", where);
+    s.seeds = need(st, "seeds", where).get<std::vector<std::uint64_t>>();
+    if (st.contains("shard") && st["shard"].is_string()) s.shard = st["shard"];
+    std::vector<FailedRun> failed;
+    for (const json& f : need(summary, "failed", where)) {
+      failed.push_back({need(f, "system", where).get<std::string>(),
+                        need(f, "seed", where).get<std::uint64_t>(),
+                        need(f, "exit_code", where).get<int>(), need(f, "signal", where).get<int>(),
+                        need(f, "stderr_tail", where).get<std::string>()});
+    }
+    return {s, failed};
+  } catch (const json::exception& e) {
+    throw InputError(where, 0, std::string("unexpected value in the experiment summary: ") + e.what());
+  }
+}
+
+std::string minutesSeconds(double seconds) {
+  if (!std::isfinite(seconds)) return "n/a";
+  const long total = std::lround(seconds);
+  return std::to_string(total / 60) + " min " + std::to_string(total % 60) + " s";
+}
+
+const PaperTables& paperTables() {
+  // Calisi et al. 2009, Table 5 ("Explored area (m2) and number of detected victims"): runs
+  // C1..C10 and NC1..NC10, area at Check1 (5 min), Check2 (10 min), Check3 (15 min), victims. The
+  // last argument is the first checkpoint the paper marks "(stalled)" (0: never).
+  // Table 6 ("Mean time to live for a robot before an unsolvable stall condition"): context-based
+  // 14 min 20 s, context-free 8 min 12 s.
+  static const PaperTables tables{
+      {paperRun(1, 7146.27, 10164.5, 10276.7, 3, 0), paperRun(2, 7613.97, 8538.87, 8541.6, 1, 0),
+       paperRun(3, 6918.8, 7589, 7589, 2, 600), paperRun(4, 4502.93, 5686.27, 5947.27, 1, 0),
+       paperRun(5, 5657.4, 8160.17, 8766.03, 1, 0), paperRun(6, 6753.07, 8109.8, 8109.8, 3, 0),
+       paperRun(7, 6663.03, 9232.87, 11071.57, 3, 0), paperRun(8, 6287.63, 6943.8, 7520.93, 2, 0),
+       paperRun(9, 3908.43, 4627.73, 8094.13, 1, 0),
+       paperRun(10, 7602.77, 10395.73, 11389.77, 2, 0)},
+      {paperRun(1, 5692.4, 10030.2, 10723.23, 1, 900), paperRun(2, 6562.4, 6641.47, 6641.47, 1, 600),
+       paperRun(3, 3134.07, 3721.5, 4426.9, 1, 900), paperRun(4, 7055.73, 7342.63, 7342.63, 1, 600),
+       paperRun(5, 6437.57, 6853.93, 9341.5, 1, 0), paperRun(6, 7960.6, 7968.27, 7968.27, 1, 600),
+       paperRun(7, 5908.93, 6103.77, 6103.77, 1, 600), paperRun(8, 4934.7, 4935.9, 4935.9, 1, 600),
+       paperRun(9, 6730.97, 8267.7, 8267.7, 1, 600), paperRun(10, 6084.87, 6088.57, 6088.57, 1, 600)},
+      14 * 60 + 20.0,
+      8 * 60 + 12.0};
+  return tables;
+}
+
+std::string reportMarkdown(const ExperimentData& data, const json& summary,
+                           const std::vector<std::string>& figures) {
+  std::ostringstream out;
+  const ExperimentSettings& s = data.settings;
+  const std::vector<int> checkpoints = commonCheckpoints(data);
+  out << "# ctxsar experiment: context-based vs context-free\n\n";
+  out << "Reproduces the experiment of Calisi et al. 2009 (§5, Tables 5 and 6) on the ctxsar "
+         "simulator. Generated by `ctxsar experiment`; docs/experiments.md explains every "
+         "number.\n\n";
+  out << "| setting | value |\n|---|---|\n";
+  out << "| world | `" << s.world << "` |\n";
+  out << "| context rules | `" << s.rules_context << "` |\n";
+  out << "| context-free rules | `" << s.rules_free << "` |\n";
+  out << "| mission duration | " << fixed(s.duration_s, 0) << " s |\n";
+  out << "| seeds | " << s.seeds.size();
+  if (!s.seeds.empty()) out << " (" << s.seeds.front() << " … " << s.seeds.back() << ")";
+  out << " |\n";
+  if (!s.shard.empty()) out << "| shard | " << s.shard << " |\n";
+  out << "| finished runs | context " << data.context.size() << ", context-free "
+      << data.context_free.size() << " |\n";
+  out << "| failed runs | " << data.failed.size() << " |\n\n";
+  if (data.interrupted) {
+    out << "> **Interrupted**: the experiment was stopped before every run finished. This report "
+           "covers the finished runs only; run the same command again to resume.\n\n";
+  }
+  std::vector<int> missing;
+  for (int t : kCheckpointsS) {
+    if (std::find(checkpoints.begin(), checkpoints.end(), t) == checkpoints.end()) missing.push_back(t);
+  }
+  if (!missing.empty()) {
+    out << "> Checkpoints not reached by every run (the duration is " << fixed(s.duration_s, 0)
+        << " s):";
+    for (int t : missing) out << " " << checkpointLabel(t);
+    out << ". Their columns are absent; the statistics use "
+        << (checkpoints.empty() ? std::string("the final explored area")
+                                : "the " + checkpointLabel(checkpoints.back()) + " checkpoint")
+        << ".\n\n";
+  }
+
+  out << "## Explored area (m²) and victims photographed (Table 5 analog)\n\n";
+  out << "\"(stalled)\": the run had ended in an unsolvable stall (fell into a hole, rolled over, "
+         "or stalled for good) by that check. Average ± mean absolute deviation, as the paper "
+         "prints them.\n\n";
+  table5(out, data.context, data.context_free, checkpoints, "C", "NC");
+  out << "\n### Beside the paper\n\n";
+  const PaperTables& p = paperTables();
+  out << "| | paper C | ctxsar C | paper NC | ctxsar NC |\n|---|---:|---:|---:|---:|\n";
+  for (int t : kCheckpointsS) {
+    const bool here = std::find(checkpoints.begin(), checkpoints.end(), t) != checkpoints.end();
+    auto area = [t](const RunRecord& r) { return r.explored_m2.at(t); };
+    out << "| area at " << checkpointLabel(t) << " (m²) | " << meanMad(values(p.context, area), 2)
+        << " | " << (here ? meanMad(values(data.context, area), 2) : "–") << " | "
+        << meanMad(values(p.context_free, area), 2) << " | "
+        << (here ? meanMad(values(data.context_free, area), 2) : "–") << " |\n";
+  }
+  auto victims = [](const RunRecord& r) { return double(r.victims_photographed); };
+  out << "| victims | " << meanMad(values(p.context, victims), 2) << " | "
+      << meanMad(values(data.context, victims), 2) << " | "
+      << meanMad(values(p.context_free, victims), 2) << " | "
+      << meanMad(values(data.context_free, victims), 2) << " |\n";
+  auto stalled = [](const std::vector<RunRecord>& runs) {
+    std::size_t k = 0;
+    for (const RunRecord& r : runs) k += r.stalled ? 1 : 0;
+    return std::to_string(k) + " of " + std::to_string(runs.size());
+  };
+  out << "| runs ending in an unsolvable stall | " << stalled(p.context) << " | "
+      << stalled(data.context) << " | " << stalled(p.context_free) << " | "
+      << stalled(data.context_free) << " |\n\n";
+  out << "The paper's averages are recomputed here from its printed runs (mean ± mean absolute "
+         "deviation); its printed C row swaps the 5-min and 15-min deviations "
+         "(docs/statistics.md).\n\n";
+
+  out << "## Mean time to live (Table 6 analog)\n\n";
+  out << "Time until the unsolvable stall, or the mission's end for a run that survived (out of "
+      << fixed(s.duration_s, 0) << " s here, 900 s in the paper).\n\n";
+  auto ttl = [](const RunRecord& r) { return r.time_to_live_s; };
+  out << "| | context-based | context-free |\n|---|---:|---:|\n";
+  out << "| paper | " << minutesSeconds(p.mean_time_to_live_context_s) << " | "
+      << minutesSeconds(p.mean_time_to_live_free_s) << " |\n";
+  out << "| ctxsar | "
+      << (data.context.empty() ? "–" : minutesSeconds(mean(values(data.context, ttl)))) << " (±"
+      << fixed(meanAbsDev(values(data.context, ttl)), 1) << " s) | "
+      << (data.context_free.empty() ? "–" : minutesSeconds(mean(values(data.context_free, ttl))))
+      << " (±" << fixed(meanAbsDev(values(data.context_free, ttl)), 1) << " s) |\n\n";
+
+  out << "## Statistics\n\n";
+  const std::string sample_label =
+      checkpoints.empty() ? "final explored area" : "explored area at " + checkpointLabel(checkpoints.back());
+  out << "As the paper (§5.2): Lilliefors' normality test, Grubbs' test of each sample's most "
+         "extreme value, Welch's t-test on the full samples and after removing each Grubbs "
+         "candidate. Sample: **"
+      << sample_label << "**. Run # is the position in the table above (seed order).\n\n";
+  if (summary.contains("stats") && !summary["stats"].is_null()) {
+    statsBlock(out, summary["stats"]);
+  } else {
+    out << "Not computed: " << summary.value("stats_note", std::string("no data")) << "\n\n";
+  }
+  if (summary.contains("stats_by_checkpoint")) {
+    bool header = false;
+    for (const auto& [k, v] : summary["stats_by_checkpoint"].items()) {
+      if (v.is_null()) continue;
+      if (!header) {
+        out << "Welch's test at each checkpoint:\n\n| checkpoint | mean C | mean NC | p full | p "
+               "trimmed |\n|---|---:|---:|---:|---:|\n";
+        header = true;
+      }
+      out << "| " << checkpointLabel(std::stoi(k)) << " | " << fixed(v["a"]["mean"].get<double>(), 2)
+          << " | " << fixed(v["b"]["mean"].get<double>(), 2) << " | "
+          << fixed(v["welch"]["p"].get<double>(), 4) << " | "
+          << fixed(v["welch_trimmed"]["p"].get<double>(), 4) << " |\n";
+    }
+    if (header) out << "\n";
+  }
+  for (const auto& [key, name] : {std::pair{"stats_victims", "victims photographed"},
+                                  std::pair{"stats_time_to_live", "time to live"}}) {
+    if (summary.contains(key) && !summary[key].is_null()) {
+      const json& v = summary[key];
+      out << "Welch's test on " << name << ": mean C " << fixed(v["a"]["mean"].get<double>(), 2)
+          << ", mean NC " << fixed(v["b"]["mean"].get<double>(), 2) << ", p = "
+          << fixed(v["welch"]["p"].get<double>(), 4) << ".\n\n";
+    }
+  }
+  out << "The paper: Lilliefors p = 0.3692 (C) and 0.5 (NC); Grubbs C4 (p = 0.4192, G = 1.6288, "
+         "U = 0.6725), NC1 (p = 0.2384, G = 1.8126, U = 0.5944); Welch after removing them "
+         "P = 0.007.\n\n";
+
+  out << "## Failed runs\n\n";
+  if (data.failed.empty()) {
+    out << "None.\n\n";
+  } else {
+    out << "| system | seed | exit | last lines of stderr |\n|---|---:|---|---|\n";
+    for (const FailedRun& f : data.failed) {
+      std::string tail = f.stderr_tail;
+      std::replace(tail.begin(), tail.end(), '\n', ' ');
+      std::string esc;
+      for (char c : tail) esc += c == '|' ? std::string("\\|") : std::string(1, c);
+      out << "| " << f.system << " | " << f.seed << " | "
+          << (f.signal ? "signal " + std::to_string(f.signal) : "status " + std::to_string(f.exit_code))
+          << " | " << esc << " |\n";
+    }
+    out << "\n";
+  }
+  if (!figures.empty()) {
+    out << "## Figures\n\n";
+    for (const std::string& f : figures) out << "![" << f << "](" << f << ")\n\n";
+  }
+  return out.str();
+}
+
+std::vector<fs::path> writeOutputs(const ExperimentData& data, const fs::path& out_dir,
+                                   const LillieforsOptions& options) {
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir.string(), 0, "cannot create the folder: " + ec.message());
+  auto write = [](const fs::path& path, const std::string& text) {
+    const fs::path tmp = path.string() + ".tmp";
+    {
+      std::ofstream o(tmp, std::ios::binary);
+      o << text;
+      if (!o) throw InputError(tmp.string(), 0, "cannot write");
+    }
+    fs::rename(tmp, path);
+  };
+  const json summary = summaryJson(data, options);
+  write(out_dir / "runs.csv", runsCsv(data));
+  write(out_dir / "summary.json", summary.dump(2) + "\n");
+
+  std::vector<fs::path> figures;
+  const std::vector<int> checkpoints = commonCheckpoints(data);
+  const auto [label, a] = headlineSample(data.context, checkpoints);
+  const auto b = headlineSample(data.context_free, checkpoints).second;
+  const std::string sample_label = label == "final"
+                                       ? "final explored area (m²)"
+                                       : "explored area at " + checkpointLabel(std::stoi(label)) + " (m²)";
+  drawBoxPlots(a, b, sample_label, out_dir / "fig_boxplot.png");
+  figures.push_back(out_dir / "fig_boxplot.png");
+  drawNormalFits(a, b, sample_label, out_dir / "fig_normal_fits.png");
+  figures.push_back(out_dir / "fig_normal_fits.png");
+  drawTimelines(data, out_dir / "fig_explored_over_time.png");
+  figures.push_back(out_dir / "fig_explored_over_time.png");
+  if (!data.context.empty() && !data.context_free.empty()) {
+    // The first seed both systems finished.
+    for (const RunRecord& c : data.context) {
+      const RunRecord* f = bySeed(data.context_free, c.seed);
+      if (!f || c.dir.empty() || f->dir.empty()) continue;
+      if (fs::exists(c.dir / "map.png") && fs::exists(f->dir / "map.png")) {
+        drawMapsSideBySide(c.dir / "map.png", "context-based, seed " + std::to_string(c.seed),
+                           f->dir / "map.png", "context-free, seed " + std::to_string(f->seed),
+                           out_dir / "fig_maps.png");
+        figures.push_back(out_dir / "fig_maps.png");
+      }
+      break;
+    }
+  }
+  std::vector<std::string> names;
+  for (const fs::path& f : figures) names.push_back(f.filename().string());
+  write(out_dir / "report.md", reportMarkdown(data, summary, names));
+  return figures;
+}
+
+}  // namespace ctxsar::experiment
