@@ -135,6 +135,31 @@ int runMerge(const MergeArgs& a) {
   return d.failed.empty() ? kExitOk : kExitCheckFailed;
 }
 
+/// CLI11's PositiveNumber prints the whole double range on failure; say plainly what is expected.
+CLI::Validator positive(bool integer) {
+  return CLI::Validator(
+      [integer](const std::string& v) -> std::string {
+        const char* what = integer ? "a positive integer" : "a positive number";
+        std::size_t used = 0;
+        try {
+          const double x = std::stod(v, &used);
+          const bool whole = v.find_first_not_of("0123456789") == std::string::npos;
+          if (used == v.size() && x > 0 && (!integer || whole)) return "";
+        } catch (const std::exception&) {
+        }
+        return std::string("expected ") + what + ", got '" + v + "'";
+      },
+      integer ? "POSITIVE INTEGER" : "POSITIVE");
+}
+
+const CLI::Validator kNonNegativeInteger(
+    [](const std::string& v) -> std::string {
+      return !v.empty() && v.find_first_not_of("0123456789") == std::string::npos
+                 ? ""
+                 : "expected a non-negative integer, got '" + v + "'";
+    },
+    "NONNEGATIVE INTEGER");
+
 }  // namespace
 
 void registerExperimentCommand(CLI::App& app, Runner& run) {
@@ -148,20 +173,20 @@ void registerExperimentCommand(CLI::App& app, Runner& run) {
       "Exit codes: 0 every run finished, 1 a run failed (listed in report.md), 2 bad input or\n"
       "usage, 130 interrupted (SIGINT/SIGTERM; partial report written). docs/experiments.md.");
   e->add_option("--runs", args->runs, "missions per system (seed pairs)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive(true))
       ->capture_default_str();
   e->add_option("--jobs", args->jobs, "missions at once (default: the number of cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive(true));
   e->add_option("--world", args->world, "world folder (default maps/german_open_2008)");
   e->add_option("--rules-context", args->rules_context,
                 "rules of the context-based system (default prolog/rules/context.pl)");
   e->add_option("--rules-free", args->rules_free,
                 "rules of the context-free system (default prolog/rules/context_free.pl)");
   e->add_option("--duration", args->duration_s, "simulated seconds per mission")
-      ->check(CLI::PositiveNumber)
+      ->check(positive(false))
       ->capture_default_str();
   e->add_option("--seed", args->seed, "seed of run 1; run i uses seed S0 + i - 1")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegativeInteger)
       ->capture_default_str();
   e->add_option("--out", args->out, "output folder")->capture_default_str();
   e->add_option("--shard", args->shard,

@@ -4,6 +4,10 @@ if(TARGET ctxsar_experiment)
     LINKS ctxsar::experiment)
   ctxsar_test(experiment_sample_file_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sample_file_test.cpp
     LINKS ctxsar::experiment)
+  ctxsar_test(experiment_report_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/report_test.cpp
+    LINKS ctxsar::experiment_campaign)
+  ctxsar_test(experiment_campaign_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.cpp
+    LINKS ctxsar::experiment_campaign)
   if(TARGET ctxsar)
     ctxsar_test(experiment_stats_cli_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/stats_cli_test.cpp
       LINKS nlohmann_json::nlohmann_json)

@@ -1,0 +1,242 @@
+// The experiment runner with a stand-in for `ctxsar run` (tests/data/experiment/fake_run.sh, run
+// by /bin/sh): shard selection, resume without re-running, failed children, a stop request,
+// merging shards. The real binary is exercised by tests/cli/experiment_campaign.cmake.
+
+#include <ctxsar/core/error.hpp>
+#include <ctxsar/experiment/campaign.hpp>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <fstream>
+#include <set>
+
+namespace ctxsar::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kFake = fs::path(CTXSAR_TEST_DATA_DIR) / "experiment" / "fake_run.sh";
+
+class CampaignTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("ctxsar_campaign_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "world");
+    for (const char* name : {"context.pl", "free.pl", "fail.pl", "segv.pl", "slow.pl", "nosummary.pl"}) {
+      std::ofstream(dir_ / name) << "% test\n";
+    }
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  CampaignOptions options(std::size_t runs, const char* free_rules = "free.pl") const {
+    CampaignOptions o;
+    o.runs = runs;
+    o.jobs = 2;
+    o.world = dir_ / "world";
+    o.rules_context = dir_ / "context.pl";
+    o.rules_free = dir_ / free_rules;
+    o.duration_s = 300;
+    o.out_dir = dir_ / "out";
+    o.executable = "/bin/sh";
+    o.executable_prefix_args = {kFake.string()};
+    return o;
+  }
+
+  fs::path dir_;
+};
+
+TEST(Shard, KeepsEachSeedPairTogetherAndCoversEveryPairOnce) {
+  for (std::size_t n : {1u, 2u, 3u, 7u}) {
+    for (std::size_t i = 1; i <= 20; ++i) {
+      std::size_t owners = 0;
+      for (std::size_t s = 1; s <= n; ++s) owners += inShard(i, s, n) ? 1 : 0;
+      EXPECT_EQ(owners, 1u) << "pair " << i << " of " << n << " shards";
+    }
+  }
+  EXPECT_TRUE(inShard(1, 1, 3));
+  EXPECT_TRUE(inShard(4, 1, 3));
+  EXPECT_TRUE(inShard(2, 2, 3));
+  EXPECT_FALSE(inShard(2, 1, 3));
+}
+
+TEST(Shard, ParsesIOverN) {
+  EXPECT_EQ(parseShard("2/8"), (std::pair<std::size_t, std::size_t>{2, 8}));
+  EXPECT_EQ(parseShard("1/1"), (std::pair<std::size_t, std::size_t>{1, 1}));
+  for (const char* bad : {"0/2", "3/2", "2", "2/", "/2", "a/b", "-1/2", "1/2x", ""}) {
+    EXPECT_THROW(parseShard(bad), InputError) << bad;
+  }
+}
+
+TEST_F(CampaignTest, PlanOfAShardHoldsBothSystemsOfItsSeeds) {
+  CampaignOptions o = options(5);
+  o.first_seed = 10;
+  o.shard_index = 2;
+  o.shard_count = 2;
+  const std::vector<PlannedRun> plan = planRuns(o);
+  ASSERT_EQ(plan.size(), 4u);  // pairs 2 and 4: seeds 11 and 13
+  EXPECT_EQ(plan[0].seed, 11u);
+  EXPECT_EQ(plan[0].system, kContext);
+  EXPECT_EQ(plan[1].seed, 11u);
+  EXPECT_EQ(plan[1].system, kContextFree);
+  EXPECT_EQ(plan[1].rules, dir_ / "free.pl");
+  EXPECT_EQ(plan[3].seed, 13u);
+  EXPECT_EQ(plan[3].dir, dir_ / "out" / "runs" / "context_free" / "seed-13");
+}
+
+TEST_F(CampaignTest, BadOptionsAreInputErrors) {
+  CampaignOptions o = options(2);
+  o.runs = 0;
+  EXPECT_THROW(Campaign{o}, InputError);
+  o = options(2);
+  o.world = dir_ / "no_world";
+  EXPECT_THROW(Campaign{o}, InputError);
+  o = options(2, "missing.pl");
+  EXPECT_THROW(Campaign{o}, InputError);
+  o = options(2);
+  o.shard_index = 3;
+  o.shard_count = 2;
+  EXPECT_THROW(Campaign{o}, InputError);
+}
+
+TEST_F(CampaignTest, RunsEveryMissionOnceAndResumeSkipsFinishedRuns) {
+  Campaign c(options(3));
+  const std::atomic<bool> stop{false};
+  std::size_t max_running = 0;
+  const CampaignResult first = c.run(stop, [&](const Progress& p) {
+    max_running = std::max(max_running, p.running);
+    EXPECT_EQ(p.total, 6u);
+  });
+  EXPECT_EQ(first.spawned, 6u);
+  EXPECT_EQ(first.skipped, 0u);
+  EXPECT_FALSE(first.interrupted);
+  EXPECT_LE(max_running, 2u);
+  ASSERT_EQ(first.data.context.size(), 3u);
+  ASSERT_EQ(first.data.context_free.size(), 3u);
+  EXPECT_TRUE(first.data.failed.empty());
+  EXPECT_EQ(first.data.settings.seeds, (std::vector<std::uint64_t>{1, 2, 3}));
+  EXPECT_EQ(first.data.context[1].seed, 2u);
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "runs" / "context" / "seed-2" / "stderr.log"));
+
+  // Mark one finished summary: a resume must not touch it.
+  const fs::path marked = dir_ / "out" / "runs" / "context_free" / "seed-2" / "summary.json";
+  const auto stamp = fs::last_write_time(marked) - std::chrono::hours(1);
+  fs::last_write_time(marked, stamp);
+  // An unfinished folder (no summary.json) is run again.
+  fs::remove(dir_ / "out" / "runs" / "context" / "seed-3" / "summary.json");
+
+  Campaign again(options(3));
+  const CampaignResult second = again.run(stop);
+  EXPECT_EQ(second.spawned, 1u);
+  EXPECT_EQ(second.skipped, 5u);
+  EXPECT_EQ(fs::last_write_time(marked), stamp);
+  EXPECT_EQ(second.data.context.size() + second.data.context_free.size(), 6u);
+}
+
+TEST_F(CampaignTest, ResumeWithOtherSettingsIsRefused) {
+  const std::atomic<bool> stop{false};
+  Campaign(options(1)).run(stop);
+  CampaignOptions o = options(1);
+  o.duration_s = 600;
+  try {
+    Campaign(o).run(stop);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("duration_s"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(CampaignTest, FailedChildrenAreRecordedWithStatusAndStderr) {
+  const std::atomic<bool> stop{false};
+  const CampaignResult r = Campaign(options(2, "fail.pl")).run(stop);
+  EXPECT_EQ(r.data.context.size(), 2u);
+  EXPECT_TRUE(r.data.context_free.empty());
+  ASSERT_EQ(r.data.failed.size(), 2u);
+  EXPECT_EQ(r.data.failed[0].system, kContextFree);
+  EXPECT_EQ(r.data.failed[0].exit_code, 3);
+  EXPECT_EQ(r.data.failed[0].signal, 0);
+  EXPECT_NE(r.data.failed[0].stderr_tail.find("the rule file does not load"), std::string::npos)
+      << r.data.failed[0].stderr_tail;
+}
+
+TEST_F(CampaignTest, ChildKilledBySignalIsAFailure) {
+  const std::atomic<bool> stop{false};
+  const CampaignResult r = Campaign(options(1, "segv.pl")).run(stop);
+  ASSERT_EQ(r.data.failed.size(), 1u);
+  EXPECT_EQ(r.data.failed[0].signal, SIGSEGV);
+  EXPECT_EQ(r.data.failed[0].exit_code, -1);
+}
+
+TEST_F(CampaignTest, ExitZeroWithoutSummaryIsAFailure) {
+  const std::atomic<bool> stop{false};
+  const CampaignResult r = Campaign(options(1, "nosummary.pl")).run(stop);
+  ASSERT_EQ(r.data.failed.size(), 1u);
+  EXPECT_EQ(r.data.failed[0].exit_code, 0);
+  EXPECT_NE(r.data.failed[0].stderr_tail.find("no readable summary.json"), std::string::npos);
+}
+
+TEST_F(CampaignTest, StopKillsRunningChildrenAndLeavesTheirRunsUnfinished) {
+  std::atomic<bool> stop{false};
+  CampaignOptions o = options(3, "slow.pl");
+  o.jobs = 6;
+  // Stop as soon as a slow child runs: the fast context runs may or may not have finished.
+  const CampaignResult r = Campaign(o).run(stop, [&](const Progress& p) {
+    if (p.running == 6) stop = true;
+  });
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_TRUE(r.data.interrupted);
+  EXPECT_TRUE(r.data.failed.empty());
+  EXPECT_TRUE(r.data.context_free.empty());
+  for (std::uint64_t seed : {1, 2, 3}) {
+    EXPECT_FALSE(runFinished(dir_ / "out" / "runs" / "context_free" / ("seed-" + std::to_string(seed))));
+  }
+}
+
+TEST_F(CampaignTest, MergeOfShardsHoldsEveryRunAndRefusesOtherSettings) {
+  const std::atomic<bool> stop{false};
+  std::vector<fs::path> outs;
+  for (std::size_t s = 1; s <= 2; ++s) {
+    CampaignOptions o = options(5);
+    o.shard_index = s;
+    o.shard_count = 2;
+    o.out_dir = dir_ / ("shard" + std::to_string(s));
+    const CampaignResult r = Campaign(o).run(stop);
+    writeOutputs(r.data, o.out_dir, {.monte_carlo_samples = 1000});
+    outs.push_back(o.out_dir);
+  }
+  const ExperimentData m = mergeExperiments(outs);
+  ASSERT_EQ(m.context.size(), 5u);
+  ASSERT_EQ(m.context_free.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) EXPECT_EQ(m.context[k].seed, k + 1);
+  EXPECT_EQ(m.settings.seeds.size(), 5u);
+  EXPECT_TRUE(m.settings.shard.empty());
+
+  CampaignOptions other = options(2);
+  other.duration_s = 600;
+  other.out_dir = dir_ / "other";
+  writeOutputs(Campaign(other).run(stop).data, other.out_dir, {.monte_carlo_samples = 1000});
+  outs.push_back(other.out_dir);
+  try {
+    mergeExperiments(outs);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("duration differs"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(mergeExperiments({dir_ / "world"}), InputError);  // no summary.json
+}
+
+TEST_F(CampaignTest, MergeKeepsFailuresNoOtherShardFinished) {
+  const std::atomic<bool> stop{false};
+  CampaignOptions o = options(2, "fail.pl");
+  const CampaignResult r = Campaign(o).run(stop);
+  writeOutputs(r.data, o.out_dir, {.monte_carlo_samples = 1000});
+  const ExperimentData m = mergeExperiments({o.out_dir});
+  EXPECT_EQ(m.failed.size(), 2u);
+  EXPECT_EQ(m.context.size(), 2u);
+}
+
+}  // namespace
+}  // namespace ctxsar::experiment
