@@ -347,7 +347,7 @@ void drawNormalFits(const std::vector<double>& context, const std::vector<double
       int level = 0;
       for (double q : placed) level += std::abs(q - px) < 11 ? 1 : 0;
       placed.push_back(px);
-      const double y = a.bottom - 14 - 12 * level - 8 * k;
+      const double y = a.bottom - 12 - 12 * level - 14 * k;
       setRgb(c, f.rgb, 0.75);
       cairo_arc(c, px, y, 5.5, 0, 2 * std::numbers::pi);
       cairo_fill(c);

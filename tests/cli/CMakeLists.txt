@@ -34,3 +34,20 @@ ctxsar_cli_test(eval_missing_option 2 ARGS rules eval --rules prolog/rules/conte
 ctxsar_cli_test(unknown_command 2 ARGS bogus)
 ctxsar_cli_test(help 0 ARGS --help STDOUT_HAS "rules")
 ctxsar_cli_test(rules_test_shipped 0 ARGS rules test prolog/tests/context_free.plt STDOUT_HAS "1 passed, 0 failed")
+
+# ctxsar experiment: usage errors (exit 2, before anything runs), and a tiny real campaign.
+ctxsar_cli_test(experiment_help 0 ARGS experiment --help STDOUT_HAS "--shard")
+ctxsar_cli_test(experiment_zero_runs 2 ARGS experiment --runs 0 STDERR_HAS "expected a positive integer")
+ctxsar_cli_test(experiment_bad_duration 2 ARGS experiment --duration -5 STDERR_HAS "expected a positive number")
+ctxsar_cli_test(experiment_bad_shard 2 ARGS experiment --shard 3/2 STDERR_HAS "--shard expects I/N")
+ctxsar_cli_test(experiment_missing_world 2 ARGS experiment --world tests/data/worlds/no_such
+  STDERR_HAS "no_such: no such world folder")
+ctxsar_cli_test(experiment_missing_rules 2 ARGS experiment --rules-free tests/data/rules/no_such.pl
+  STDERR_HAS "no_such.pl: no such rule file")
+ctxsar_cli_test(experiment_merge_without_dirs 2 ARGS experiment merge --out ${CMAKE_CURRENT_BINARY_DIR}/merge_none)
+ctxsar_cli_test(experiment_merge_not_an_experiment 2 ARGS experiment merge tests/data --out ${CMAKE_CURRENT_BINARY_DIR}/merge_bad
+  STDERR_HAS "no experiment summary")
+add_test(NAME cli_experiment_campaign
+  COMMAND ${CMAKE_COMMAND} -DCTXSAR=$<TARGET_FILE:ctxsar> -DWORKDIR=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/experiment_campaign -P ${CMAKE_CURRENT_SOURCE_DIR}/experiment_campaign.cmake)
+set_tests_properties(cli_experiment_campaign PROPERTIES TIMEOUT 300)

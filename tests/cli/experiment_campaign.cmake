@@ -1,0 +1,97 @@
+# A tiny real campaign through the ctxsar binary (2 seed pairs x 20 s on the small test world):
+# every output file, resume without re-running, a failing rule set (exit 1, failures listed),
+# two shards merged into one report, and a merge of mismatched experiments (exit 2).
+#   -DCTXSAR=<binary> -DWORKDIR=<source dir> -DOUT=<scratch folder>
+file(REMOVE_RECURSE ${OUT})
+set(common experiment --runs 2 --jobs 2 --world tests/data/worlds/small --duration 20)
+
+function(ctxsar expect_rc)
+  execute_process(COMMAND ${CTXSAR} ${ARGN} WORKING_DIRECTORY ${WORKDIR}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL expect_rc)
+    message(FATAL_ERROR "ctxsar ${ARGN}: exit ${rc}, expected ${expect_rc}\nstdout:\n${out}\nstderr:\n${err}")
+  endif()
+  set(last_err "${err}" PARENT_SCOPE)
+endfunction()
+
+function(expect_files dir)
+  foreach(f ${ARGN})
+    if(NOT EXISTS ${dir}/${f})
+      message(FATAL_ERROR "missing ${dir}/${f}")
+    endif()
+  endforeach()
+endfunction()
+
+function(expect_lines file n)
+  file(STRINGS ${file} lines)
+  list(LENGTH lines count)
+  if(NOT count EQUAL n)
+    message(FATAL_ERROR "${file}: ${count} lines, expected ${n}")
+  endif()
+endfunction()
+
+# 1. The campaign: every file.
+ctxsar(0 ${common} --out ${OUT}/full)
+expect_files(${OUT}/full runs.csv summary.json report.md campaign.json fig_boxplot.png
+  fig_normal_fits.png fig_explored_over_time.png
+  runs/context/seed-1/summary.json runs/context/seed-2/summary.json
+  runs/context_free/seed-1/summary.json runs/context_free/seed-2/summary.json
+  runs/context/seed-1/stderr.log)
+expect_lines(${OUT}/full/runs.csv 5)
+file(READ ${OUT}/full/summary.json summary)
+string(JSON n_c LENGTH "${summary}" systems context runs)
+string(JSON n_nc LENGTH "${summary}" systems context_free runs)
+string(JSON seed GET "${summary}" systems context runs 1 seed)
+string(JSON n_failed LENGTH "${summary}" failed)
+if(NOT n_c EQUAL 2 OR NOT n_nc EQUAL 2 OR NOT seed EQUAL 2 OR NOT n_failed EQUAL 0)
+  message(FATAL_ERROR "summary.json: ${n_c} + ${n_nc} runs, seed ${seed}, ${n_failed} failed")
+endif()
+file(READ ${OUT}/full/report.md report)
+foreach(text "Table 5 analog" "Table 6 analog" "14 min 20 s" "Checkpoints not reached" "fig_boxplot.png")
+  if(NOT report MATCHES "${text}")
+    message(FATAL_ERROR "report.md lacks '${text}'")
+  endif()
+endforeach()
+
+# 2. Resume: nothing is re-run, the finished summaries are untouched.
+file(TIMESTAMP ${OUT}/full/runs/context/seed-1/summary.json before "%s")
+file(SHA256 ${OUT}/full/runs/context/seed-1/summary.json hash_before)
+ctxsar(0 ${common} --out ${OUT}/full)
+file(SHA256 ${OUT}/full/runs/context/seed-1/summary.json hash_after)
+file(TIMESTAMP ${OUT}/full/runs/context/seed-1/summary.json after "%s")
+if(NOT last_err MATCHES "4/4 runs done \\(4 already done before\\)" OR NOT hash_before STREQUAL hash_after
+   OR NOT before STREQUAL after)
+  message(FATAL_ERROR "resume re-ran finished runs:\n${last_err}")
+endif()
+
+# 3. A rule set that does not load: its runs fail, the experiment exits 1 and lists them.
+ctxsar(1 ${common} --rules-free tests/data/rules/broken.pl --out ${OUT}/failing)
+string(FIND "${last_err}" "failed: context_free seed 1 (exit 2)" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "stderr does not list the failed run:\n${last_err}")
+endif()
+file(READ ${OUT}/failing/summary.json failing)
+string(JSON n_failed LENGTH "${failing}" failed)
+string(JSON tail GET "${failing}" failed 0 stderr_tail)
+if(NOT n_failed EQUAL 2 OR NOT tail MATCHES "broken.pl:2: syntax error")
+  message(FATAL_ERROR "summary.json failed: ${n_failed}, tail '${tail}'")
+endif()
+file(READ ${OUT}/failing/report.md failing_report)
+if(NOT failing_report MATCHES "broken.pl:2: syntax error")
+  message(FATAL_ERROR "report.md does not list the failure")
+endif()
+
+# 4. Two shards and their merge.
+ctxsar(0 ${common} --shard 1/2 --out ${OUT}/shard1)
+ctxsar(0 ${common} --shard 2/2 --out ${OUT}/shard2)
+expect_lines(${OUT}/shard1/runs.csv 3)
+ctxsar(0 experiment merge ${OUT}/shard1 ${OUT}/shard2 --out ${OUT}/merged)
+expect_lines(${OUT}/merged/runs.csv 5)
+expect_files(${OUT}/merged report.md summary.json fig_boxplot.png)
+
+# 5. Experiments with other rules do not merge.
+ctxsar(2 experiment merge ${OUT}/shard1 ${OUT}/failing --out ${OUT}/bad_merge)
+if(NOT last_err MATCHES "cannot merge: context-free rules differs")
+  message(FATAL_ERROR "merge error does not say what differs:\n${last_err}")
+endif()
+file(REMOVE_RECURSE ${OUT})
