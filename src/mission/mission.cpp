@@ -116,6 +116,25 @@ std::size_t logChanges(std::ostream* out, const context::Decisions& before,
   return n;
 }
 
+/// Adds the wall-clock time of its scope to `total` (seconds).
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~ScopedTimer() { stop(); }
+  void stop() {
+    if (stopped_) return;
+    stopped_ = true;
+    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+  bool stopped_ = false;
+};
+
 bool sameNav(const robot::NavigatorParams& a, const robot::NavigatorParams& b) {
   return a.motion_planner == b.motion_planner && a.max_speed_mps == b.max_speed_mps &&
          a.max_jog_radps == b.max_jog_radps;
@@ -174,6 +193,21 @@ std::string MissionSummary::toJson() const {
   j["failed_cycles"] = failed_cycles;
   j["parameter_changes"] = parameter_changes;
   j["wall_s"] = wall_s;
+  const MissionProfile& p = profile;
+  j["profile"] = {{"sim_s", p.sim_s},
+                  {"scan_match_s", p.scan_match_s},
+                  {"mapping_s", p.mapping_s},
+                  {"elevation_s", p.elevation_s},
+                  {"frontiers_s", p.frontiers_s},
+                  {"navigation_s", p.navigation_s},
+                  {"victims_s", p.victims_s},
+                  {"snapshot_s", p.snapshot_s},
+                  {"reasoning_s", p.reasoning_s},
+                  {"logging_s", p.logging_s},
+                  {"plans", p.plans},
+                  {"plans_failed", p.plans_failed},
+                  {"plan_iterations", p.plan_iterations},
+                  {"frontier_updates", p.frontier_updates}};
   return j.dump(2);
 }
 
@@ -199,6 +233,7 @@ struct Mission::Impl {
   std::unique_ptr<LiveContextSource> source;
   std::function<void(const CycleRecord&)> on_cycle;
   bool ran = false;
+  MissionProfile prof;
 
   context::Decisions in_force;  ///< the decisions the modules run with
   bool go_to_comm = false;
@@ -309,8 +344,15 @@ ModuleParams Mission::Impl::readBack() const {
 
 void Mission::Impl::perceive(const sim::StepOutput& out) {
   if (out.scan.ranges_m.empty()) return;  // the mission ended
-  pose = matcher.update(out.scan, sim->odometryPose()).pose;
-  mapper->integrate(out.scan, pose);
+  {
+    ScopedTimer timer(prof.scan_match_s);
+    pose = matcher.update(out.scan, sim->odometryPose()).pose;
+  }
+  {
+    ScopedTimer timer(prof.mapping_s);
+    mapper->integrate(out.scan, pose);
+  }
+  ScopedTimer elevation_timer(prof.elevation_s);
   // The simulator hands the tilted sweep and detections in its own (true) frame; re-express
   // them through the sensor's frame in the robot's estimated frame, as a robot would.
   robot::TiltedScanCloud cloud;
@@ -326,6 +368,7 @@ void Mission::Impl::perceive(const sim::StepOutput& out) {
     cloud.no_returns.push_back({w.x_m, w.y_m, h.z_m});
   }
   if (elevation.integrate(cloud)) elevation.detectAhead(pose, out.tilted.sensor_origin.z_m);
+  elevation_timer.stop();
   if (out.victim_sensor_ran && !out.detections.empty()) {
     std::vector<sim::VictimDetection> ds = out.detections;
     for (auto& d : ds) {
@@ -351,8 +394,12 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
   const bool failed = nav_fresh && last == robot::NavStatus::PlanFailed;
   const bool reached = nav_fresh && last == robot::NavStatus::GoalReached;
   nav_fresh = false;
-  const auto vm_goal = victims.update(t_s, pose, goal_kind == GoalKind::Victim && failed,
-                                      [this](int id) { return sim->takePhoto(id); });
+  std::optional<robot::Waypoint> vm_goal;
+  {
+    ScopedTimer timer(prof.victims_s);
+    vm_goal = victims.update(t_s, pose, goal_kind == GoalKind::Victim && failed,
+                             [this](int id) { return sim->takePhoto(id); });
+  }
   bool comm = false;
   if (go_to_comm && !apriori->commPoints().empty()) {
     const auto& cps = apriori->commPoints();
@@ -396,7 +443,10 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
     }
     if (explore_tick || explore_now) {
       const bool explore_now_forced = explore_now;
+      ScopedTimer timer(prof.frontiers_s);
       const auto& r = explorer->update(mapper->grid(), pose.x_m, pose.y_m);
+      ++prof.frontier_updates;
+      timer.stop();
       explore_now = false;
       // Hysteresis: keep driving to the frontier chosen before while it is still there (every
       // new goal is a new plan); a new weighting applies to the next choice.
@@ -425,6 +475,7 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
   }
   robot::CriticalQuery critical = [this](double x, double y) { return elevation.isCritical(x, y); };
   nav_fresh = true;
+  ScopedTimer timer(prof.navigation_s);
   return nav->update(pose, t_s, mapper->grid(), critical).command;
 }
 
@@ -511,7 +562,9 @@ MissionSummary Mission::run() {
         if (m.on_cycle) m.on_cycle(*pending);
         pending.reset();
       }
+      ScopedTimer sim_timer(m.prof.sim_s);
       const sim::StepOutput& out = m.sim->step({cmd.v_mps, cmd.omega_radps});
+      sim_timer.stop();
       // The simulator's clock accumulates dt; the mission's is k / steps-per-second, exact at
       // every whole second (the context cycles' times).
       t = static_cast<double>(k) * dt;
@@ -532,15 +585,21 @@ MissionSummary Mission::run() {
     m.builder->observeStall(t,
                             m.nav_fresh && m.nav->lastOutput().status == robot::NavStatus::Stalled);
     if (cycle_now || !alive || k >= steps) {
+      ScopedTimer snapshot_timer(m.prof.snapshot_s);
       context::SnapshotPtr snap = m.snapshot(t);
       m.source->publish(snap);
+      snapshot_timer.stop();
+      ScopedTimer reasoning_timer(m.prof.reasoning_s);
       const context::CycleResult r =
           m.reasoner.cycle(*snap, context::EvalOptions{false, true, true});
+      reasoning_timer.stop();
       ++sum.cycles;
       if (!r.ok) ++sum.failed_cycles;
+      ScopedTimer logging_timer(m.prof.logging_s);
       if (jsonl.is_open())
         jsonl << cycleRecordJson(*snap, r.decisions) << std::endl;  // flushed per line
       sum.parameter_changes += logChanges(changes_out, m.in_force, r.decisions, r.ok, r.error);
+      logging_timer.stop();
       pending = CycleRecord{snap, r.decisions, r.ok, r.error, {}};
     }
     if (!alive || k >= steps) break;
@@ -570,6 +629,10 @@ MissionSummary Mission::run() {
   sum.stalls = m.sim->stalls().size();
   sum.distance_m = m.sim->distanceTravelled();
   sum.battery = m.sim->battery();
+  sum.profile = m.prof;
+  sum.profile.plans = m.nav->stats().plans;
+  sum.profile.plans_failed = m.nav->stats().plans_failed;
+  sum.profile.plan_iterations = m.nav->stats().iterations;
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (!m.opt.out_dir.empty()) {
     std::ofstream s(m.opt.out_dir / "summary.json", std::ios::trunc);

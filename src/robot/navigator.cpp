@@ -222,6 +222,9 @@ bool Navigator::tryPlan(const Pose2D& pose, const world::OccupancyGrid& map,
     last_seed_ = request.seed;
     PlanResult result = planner.plan(map, request);
     last_plan_status_ = result.status;
+    ++stats_.plans;
+    stats_.iterations += result.iterations;
+    if (result.status != PlanStatus::Solved) ++stats_.plans_failed;
     if (result.status == PlanStatus::Solved) {
       std::vector<Waypoint> path = std::move(result.path);
       const bool moved_start = starts[i].x_m != pose.x_m || starts[i].y_m != pose.y_m;

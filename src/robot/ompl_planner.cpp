@@ -58,6 +58,10 @@ namespace {
 constexpr double kCrossingBoundCells = 1.41421356237 - 0.5;
 constexpr double kClearanceFloorM = 0.01;  // avoids 1/0 in the clearance cost
 constexpr int kMaxCostSamples = 12;
+/// The fine setup's goal is a disc of this radius (the path's last vertex is then moved onto the
+/// exact goal); its goal-biased samples fall inside the disc's inner half.
+constexpr double kGoalToleranceM = 0.02;
+constexpr double kGoalSampleRadiusM = kGoalToleranceM / 2;
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -70,16 +74,23 @@ std::uint32_t subSeed(std::uint64_t seed, std::uint64_t salt) {
   return static_cast<std::uint32_t>(splitmix64(seed ^ splitmix64(salt)) >> 32);
 }
 
-/// Clearance the robot must have at a point: robot_radius + inflation, ramped down near the
-/// start and the goal to what those points have (never below the footprint).
+/// Clearance the robot must have at a point: robot_radius + inflation, relaxed near the start
+/// and the goal to what those points have (never below the footprint): within release_m of
+/// them the requirement stays at their clearance, then it ramps up at 1 m per metre.
 struct Requirement {
-  double footprint_m, inflated_m;
+  double footprint_m, inflated_m, release_m;
   double sx, sy, start_clearance_m;
   double gx, gy, goal_clearance_m;
+  double relaxed(double x, double y) const {
+    return std::min(start_clearance_m + std::max(0.0, std::hypot(x - sx, y - sy) - release_m),
+                    goal_clearance_m + std::max(0.0, std::hypot(x - gx, y - gy) - release_m));
+  }
   double at(double x, double y) const {
-    const double relaxed = std::min(start_clearance_m + std::hypot(x - sx, y - sy),
-                                    goal_clearance_m + std::hypot(x - gx, y - gy));
-    return std::min(inflated_m, std::max(footprint_m, relaxed));
+    return std::min(inflated_m, std::max(footprint_m, relaxed(x, y)));
+  }
+  /// A lower bound of at() within `slack_m` of (x, y): the relaxation is 1-Lipschitz.
+  double lowerBound(double x, double y, double slack_m) const {
+    return std::min(inflated_m, std::max(footprint_m, relaxed(x, y) - slack_m));
   }
 };
 
@@ -120,9 +131,14 @@ class SeededSampler final : public ob::RealVectorStateSampler {
   }
   void sampleUniform(ob::State* state) override {
     if (goal_bias_ > 0.0 && rng_.uniform01() < goal_bias_) {
+      // A point of the goal disc, never the goal itself: exact copies of one state in the tree
+      // tie in OMPL's nearest-neighbour queries, and GNAT breaks ties by pointer, i.e. by
+      // allocation order, which made RRT*'s path differ between runs of one seed.
       auto* v = state->as<ob::RealVectorStateSpace::StateType>()->values;
-      v[0] = gx_;
-      v[1] = gy_;
+      const double angle = rng_.uniformReal(0.0, 2.0 * M_PI);
+      const double radius = kGoalSampleRadiusM * std::sqrt(rng_.uniform01());
+      v[0] = gx_ + radius * std::cos(angle);
+      v[1] = gy_ + radius * std::sin(angle);
       return;
     }
     ob::RealVectorStateSampler::sampleUniform(state);
@@ -183,9 +199,100 @@ void requireFinitePositive(double value, const char* field) {
                      " must be positive and finite, got " + std::to_string(value));
 }
 
-struct Box {
-  double x0, y0, x1, y1;
-};
+using Box = OmplPlanner::Box;
+
+/// Clearances within this distance of a search box's edge are exact although the field covers
+/// only the box grown by it (m): more than any requirement (robot radius + inflation).
+constexpr double kFieldPadM = 2.0;
+
+/// The search boxes of a request, in the order they are tried: the bounding box of start and
+/// goal grown by `margin_m` (clipped to the grid), then the whole grid if that is larger.
+std::vector<Box> searchBoxes(const world::GridGeometry& g, const PlanRequest& request,
+                             double margin_m) {
+  const double res = g.resolution_m;
+  const Box whole{g.origin_x_m, g.origin_y_m, g.origin_x_m + g.width * res,
+                  g.origin_y_m + g.height * res};
+  if (!(margin_m > 0.0)) return {whole};
+  const double sx = request.start.x_m, sy = request.start.y_m;
+  const double gx = request.goal.x_m, gy = request.goal.y_m;
+  const Box local{std::max(whole.x0, std::min(sx, gx) - margin_m),
+                  std::max(whole.y0, std::min(sy, gy) - margin_m),
+                  std::min(whole.x1, std::max(sx, gx) + margin_m),
+                  std::min(whole.y1, std::max(sy, gy) + margin_m)};
+  if (local.x0 > whole.x0 || local.y0 > whole.y0 || local.x1 < whole.x1 || local.y1 < whole.y1)
+    return {local, whole};
+  return {whole};
+}
+
+/// The cells of `map` that cover `box` grown by `pad_m`, clipped to the grid, as a grid of its
+/// own (same resolution, origin moved to the crop's lower-left cell).
+world::OccupancyGrid cropGrid(const world::OccupancyGrid& map, const Box& box, double pad_m) {
+  const auto& g = map.geometry;
+  const double res = g.resolution_m;
+  auto cell = [&](double v, double origin, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - origin) / res)), 0, n - 1);
+  };
+  const int x0 = cell(box.x0 - pad_m, g.origin_x_m, g.width);
+  const int x1 = cell(box.x1 + pad_m, g.origin_x_m, g.width);
+  const int y0 = cell(box.y0 - pad_m, g.origin_y_m, g.height);
+  const int y1 = cell(box.y1 + pad_m, g.origin_y_m, g.height);
+  if (x0 == 0 && y0 == 0 && x1 == g.width - 1 && y1 == g.height - 1) return map;
+  world::OccupancyGrid crop;
+  crop.geometry = g;
+  crop.geometry.width = x1 - x0 + 1;
+  crop.geometry.height = y1 - y0 + 1;
+  crop.geometry.origin_x_m = g.origin_x_m + x0 * res;
+  crop.geometry.origin_y_m = g.origin_y_m + y0 * res;
+  crop.data.resize(static_cast<std::size_t>(crop.geometry.width) * crop.geometry.height);
+  for (int iy = y0; iy <= y1; ++iy) {
+    const auto* src = map.data.data() + static_cast<std::size_t>(iy) * g.width + x0;
+    std::copy(src, src + crop.geometry.width,
+              crop.data.begin() + static_cast<std::ptrdiff_t>(iy - y0) * crop.geometry.width);
+  }
+  return crop;
+}
+
+/// Whether an 8-connected chain of cells inside `box`, each of whose clearance meets the least
+/// requirement of any point in the cell, links the start's cell to the goal's. Every valid state lies in such a cell, so
+/// without a chain no search can succeed.
+bool cellsConnect(const ClearanceField& field, const Requirement& req, const Box& box, double sx,
+                  double sy, double gx, double gy) {
+  const auto& g = field.geometry();
+  const double res = g.resolution_m;
+  auto col = [&](double x) { return static_cast<int>(std::floor((x - g.origin_x_m) / res)); };
+  auto row = [&](double y) { return static_cast<int>(std::floor((y - g.origin_y_m) / res)); };
+  const int x0 = std::max(0, col(box.x0)), x1 = std::min(g.width - 1, col(box.x1));
+  const int y0 = std::max(0, row(box.y0)), y1 = std::min(g.height - 1, row(box.y1));
+  const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+  const int start_x = col(sx) - x0, start_y = row(sy) - y0;
+  const int goal_x = col(gx) - x0, goal_y = row(gy) - y0;
+  if (w <= 0 || h <= 0 || start_x < 0 || start_y < 0 || start_x >= w || start_y >= h ||
+      goal_x < 0 || goal_y < 0 || goal_x >= w || goal_y >= h)
+    return false;
+  const double slack = 0.71 * res;
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(w) * h, 0);
+  auto passable = [&](int ix, int iy) {
+    const double x = g.origin_x_m + (ix + x0 + 0.5) * res;
+    const double y = g.origin_y_m + (iy + y0 + 0.5) * res;
+    return field.clearanceAt(x, y) >= req.lowerBound(x, y, slack);
+  };
+  std::vector<int> queue{start_y * w + start_x};
+  seen[static_cast<std::size_t>(queue.front())] = 1;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const int ix = queue[head] % w, iy = queue[head] / w;
+    if (ix == goal_x && iy == goal_y) return true;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = ix + dx, ny = iy + dy;
+        if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const std::size_t k = static_cast<std::size_t>(ny) * w + nx;
+        if (seen[k]) continue;
+        seen[k] = 1;
+        if (passable(nx, ny)) queue.push_back(static_cast<int>(k));
+      }
+  }
+  return false;
+}
 
 std::vector<Waypoint> densify(const std::vector<Waypoint>& in, double spacing_m) {
   std::vector<Waypoint> out;
@@ -245,6 +352,9 @@ void OmplPlannerOptions::validate() const {
   if (!std::isfinite(clearance_weight_m) || clearance_weight_m < 0.0)
     throw LogicError("OmplPlannerOptions.clearance_weight_m must be finite and >= 0, got " +
                      std::to_string(clearance_weight_m));
+  if (!std::isfinite(release_m) || release_m < 0.0)
+    throw LogicError("OmplPlannerOptions.release_m must be finite and >= 0, got " +
+                     std::to_string(release_m));
   if (!std::isfinite(planning_margin_m))
     throw LogicError("OmplPlannerOptions.planning_margin_m must be finite, got " +
                      std::to_string(planning_margin_m));
@@ -267,13 +377,54 @@ PlanResult OmplPlanner::plan(const world::OccupancyGrid& map, const PlanRequest&
   if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) ||
       !std::isfinite(request.goal.x_m) || !std::isfinite(request.goal.y_m))
     throw LogicError("OmplPlanner::plan: start and goal must be finite");
-  const ClearanceField field(map, options_.cells, request.is_critical);
-  return plan(field, request);
+  const auto& g = map.geometry;
+  if (g.width <= 0 || g.height <= 0 ||
+      map.data.size() != static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height)) {
+    const ClearanceField field(map, options_.cells, request.is_critical);  // throws the reason
+    return plan(field, request);
+  }
+  // The field is built only where the search may sample (plus a pad, so that clearances up to
+  // kFieldPadM inside the box are exact): building it on a whole 10^6-cell arena for every plan
+  // dominated a mission's time (docs/performance.md).
+  const std::vector<Box> boxes = searchBoxes(g, request, options_.planning_margin_m);
+  PlanResult result;
+  for (std::size_t attempt = 0; attempt < boxes.size(); ++attempt) {
+    const world::OccupancyGrid crop = cropGrid(map, boxes[attempt], kFieldPadM);
+    const ClearanceField field(crop, options_.cells, request.is_critical);
+    const PlanResult r = planInBox(field, request, boxes[attempt], attempt);
+    result.iterations += r.iterations;
+    if (r.status != PlanStatus::NoPathFound) {
+      PlanResult out = r;
+      out.iterations = result.iterations;
+      return out;
+    }
+  }
+  result.status = PlanStatus::NoPathFound;
+  return result;
 }
 
 PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& request) const {
-  const auto& g = field.geometry();
-  const double res = g.resolution_m;
+  if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) ||
+      !std::isfinite(request.goal.x_m) || !std::isfinite(request.goal.y_m))
+    throw LogicError("OmplPlanner::plan: start and goal must be finite");
+  const std::vector<Box> boxes = searchBoxes(field.geometry(), request, options_.planning_margin_m);
+  PlanResult result;
+  for (std::size_t attempt = 0; attempt < boxes.size(); ++attempt) {
+    const PlanResult r = planInBox(field, request, boxes[attempt], attempt);
+    result.iterations += r.iterations;
+    if (r.status != PlanStatus::NoPathFound) {
+      PlanResult out = r;
+      out.iterations = result.iterations;
+      return out;
+    }
+  }
+  result.status = PlanStatus::NoPathFound;
+  return result;
+}
+
+PlanResult OmplPlanner::planInBox(const ClearanceField& field, const PlanRequest& request,
+                                  const Box& box, std::size_t attempt) const {
+  const double res = field.geometry().resolution_m;
   const double r = options_.robot_radius_m;
   const double max_step = 2.0 * (r - kCrossingBoundCells * res);
   if (max_step <= 0.0)
@@ -281,9 +432,6 @@ PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& req
                      std::to_string(res) + " m grid (needs > " +
                      std::to_string(kCrossingBoundCells * res) +
                      " m so that motions cannot cross obstacle cells)");
-  if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) ||
-      !std::isfinite(request.goal.x_m) || !std::isfinite(request.goal.y_m))
-    throw LogicError("OmplPlanner::plan: start and goal must be finite");
   const double step = std::min(options_.check_step_cells * res, 0.95 * max_step);
 
   PlanResult result;
@@ -300,120 +448,104 @@ PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& req
   const double cg = field.clearanceAt(gx, gy);
   if (cg < r) return fail(PlanStatus::GoalInCollision);
 
-  const Requirement req{r, r + options_.inflation_m, sx, sy, cs, gx, gy, cg};
-  const Box whole{g.origin_x_m, g.origin_y_m, g.origin_x_m + g.width * res,
-                  g.origin_y_m + g.height * res};
-  std::vector<Box> attempts;
-  if (options_.planning_margin_m > 0.0) {
-    const double m = options_.planning_margin_m;
-    const Box local{
-        std::max(whole.x0, std::min(sx, gx) - m), std::max(whole.y0, std::min(sy, gy) - m),
-        std::min(whole.x1, std::max(sx, gx) + m), std::min(whole.y1, std::max(sy, gy) + m)};
-    attempts.push_back(local);
-    if (local.x0 > whole.x0 || local.y0 > whole.y0 || local.x1 < whole.x1 || local.y1 < whole.y1)
-      attempts.push_back(whole);
-  } else {
-    attempts.push_back(whole);
-  }
-
+  const Requirement req{r, r + options_.inflation_m, options_.release_m, sx, sy, cs, gx, gy, cg};
+  // No OMPL search where the footprint cannot fit through: a chain of cells meeting the
+  // requirement is necessary for a valid path (docs/navigation.md, "Reachability first").
+  if (!cellsConnect(field, req, box, sx, sy, gx, gy)) return fail(PlanStatus::NoPathFound);
   const bool fine = options_.setup == OmplSetup::Fine;
-  for (std::size_t attempt = 0; attempt < attempts.size(); ++attempt) {
-    const Box& box = attempts[attempt];
-    auto space = std::make_shared<ob::RealVectorStateSpace>(2);
-    ob::RealVectorBounds bounds(2);
-    bounds.setLow(0, box.x0);
-    bounds.setHigh(0, box.x1);
-    bounds.setLow(1, box.y0);
-    bounds.setHigh(1, box.y1);
-    space->setBounds(bounds);
-    const std::uint64_t attempt_seed = splitmix64(request.seed + 0x51ED * (attempt + 1));
-    auto sampler_count = std::make_shared<std::uint64_t>(0);
-    const double goal_bias = fine ? options_.goal_bias : 0.0;
-    space->setStateSamplerAllocator(
-        [attempt_seed, sampler_count, gx, gy, goal_bias](const ob::StateSpace* s) {
-          return std::make_shared<SeededSampler>(s, subSeed(attempt_seed, ++*sampler_count), gx, gy,
-                                                 goal_bias);
-        });
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, box.x0);
+  bounds.setHigh(0, box.x1);
+  bounds.setLow(1, box.y0);
+  bounds.setHigh(1, box.y1);
+  space->setBounds(bounds);
+  const std::uint64_t attempt_seed = splitmix64(request.seed + 0x51ED * (attempt + 1));
+  auto sampler_count = std::make_shared<std::uint64_t>(0);
+  const double goal_bias = fine ? options_.goal_bias : 0.0;
+  space->setStateSamplerAllocator(
+      [attempt_seed, sampler_count, gx, gy, goal_bias](const ob::StateSpace* s) {
+        return std::make_shared<SeededSampler>(s, subSeed(attempt_seed, ++*sampler_count), gx, gy,
+                                               goal_bias);
+      });
 
-    auto si = std::make_shared<ob::SpaceInformation>(space);
-    si->setStateValidityChecker(std::make_shared<FieldValidityChecker>(si, field, req));
-    si->setStateValidityCheckingResolution(step / space->getMaximumExtent());
-    si->setup();
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<FieldValidityChecker>(si, field, req));
+  si->setStateValidityCheckingResolution(step / space->getMaximumExtent());
+  si->setup();
 
-    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-    ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
-    start[0] = sx;
-    start[1] = sy;
-    goal[0] = gx;
-    goal[1] = gy;
-    pdef->setStartAndGoalStates(start, goal, 1e-9);
-    ob::OptimizationObjectivePtr objective;
-    if (fine) {
-      objective =
-          std::make_shared<LengthClearanceObjective>(si, field, options_.clearance_weight_m, res);
-      pdef->setOptimizationObjective(objective);
-    }
-
-    ob::PlannerPtr planner;
-    if (fine) {
-      auto rrt_star = std::make_shared<og::RRTstar>(si);
-      rrt_star->setRange(options_.range_m);
-      rrt_star->setGoalBias(
-          0.0);  // the seeded sampler biases instead (RRT*'s own RNG is process-seeded)
-      planner = rrt_star;
-    } else {
-      auto rrt_connect = std::make_shared<og::RRTConnect>(si);
-      rrt_connect->setRange(options_.range_m);
-      planner = rrt_connect;
-    }
-    planner->setProblemDefinition(pdef);
-    planner->setup();
-
-    std::uint64_t iterations = 0;
-    const std::uint64_t budget = options_.max_iterations;
-    const ob::PlannerTerminationCondition ptc(
-        [&iterations, budget] { return ++iterations > budget; });
-    const ob::PlannerStatus status = planner->solve(ptc);
-    result.iterations += std::min(iterations, budget);
-    if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) continue;
-
-    og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
-    SeededSimplifier simplifier(si, pdef->getGoal(), objective, subSeed(attempt_seed, 0xC0FFEE));
-    if (fine) {
-      simplifier.shortcutPath(path);  // cost-aware: keeps the clearance the objective bought
-    } else {
-      simplifier.reduceVertices(path);
-      simplifier.shortcutPath(path);
-      simplifier.reduceVertices(path);
-    }
-
-    std::vector<Waypoint> vertices;
-    vertices.reserve(path.getStateCount());
-    for (std::size_t i = 0; i < path.getStateCount(); ++i) {
-      const double* p = xy(path.getState(i));
-      vertices.push_back({p[0], p[1]});
-    }
-    // The endpoints are exactly the request's (OMPL copies them), but make it explicit.
-    vertices.front() = {sx, sy};
-    vertices.back() = {gx, gy};
-    result.path = densify(vertices, options_.waypoint_spacing_m);
-    result.length_m = pathLength(result.path);
-    double min_clearance = field.clearanceAt(sx, sy);
-    for (std::size_t i = 1; i < result.path.size(); ++i) {
-      const Waypoint a = result.path[i - 1], b = result.path[i];
-      const double length = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
-      const int n = std::max(1, static_cast<int>(std::ceil(length / (0.25 * res))));
-      for (int k = 1; k <= n; ++k) {
-        const double t = static_cast<double>(k) / n;
-        min_clearance = std::min(min_clearance, field.clearanceAt(a.x_m + t * (b.x_m - a.x_m),
-                                                                  a.y_m + t * (b.y_m - a.y_m)));
-      }
-    }
-    result.min_clearance_m = min_clearance;
-    result.status = PlanStatus::Solved;
-    return result;
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
+  start[0] = sx;
+  start[1] = sy;
+  goal[0] = gx;
+  goal[1] = gy;
+  pdef->setStartAndGoalStates(start, goal, fine ? kGoalToleranceM : 1e-9);
+  ob::OptimizationObjectivePtr objective;
+  if (fine) {
+    objective =
+        std::make_shared<LengthClearanceObjective>(si, field, options_.clearance_weight_m, res);
+    pdef->setOptimizationObjective(objective);
   }
-  result.status = PlanStatus::NoPathFound;
+
+  ob::PlannerPtr planner;
+  if (fine) {
+    auto rrt_star = std::make_shared<og::RRTstar>(si);
+    rrt_star->setRange(options_.range_m);
+    rrt_star->setGoalBias(
+        0.0);  // the seeded sampler biases instead (RRT*'s own RNG is process-seeded)
+    planner = rrt_star;
+  } else {
+    auto rrt_connect = std::make_shared<og::RRTConnect>(si);
+    rrt_connect->setRange(options_.range_m);
+    planner = rrt_connect;
+  }
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  std::uint64_t iterations = 0;
+  const std::uint64_t budget = options_.max_iterations;
+  const ob::PlannerTerminationCondition ptc(
+      [&iterations, budget] { return ++iterations > budget; });
+  const ob::PlannerStatus status = planner->solve(ptc);
+  result.iterations += std::min(iterations, budget);
+  if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution())
+    return fail(PlanStatus::NoPathFound);
+
+  og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
+  SeededSimplifier simplifier(si, pdef->getGoal(), objective, subSeed(attempt_seed, 0xC0FFEE));
+  if (fine) {
+    simplifier.shortcutPath(path);  // cost-aware: keeps the clearance the objective bought
+  } else {
+    simplifier.reduceVertices(path);
+    simplifier.shortcutPath(path);
+    simplifier.reduceVertices(path);
+  }
+
+  std::vector<Waypoint> vertices;
+  vertices.reserve(path.getStateCount());
+  for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+    const double* p = xy(path.getState(i));
+    vertices.push_back({p[0], p[1]});
+  }
+  // The endpoints are exactly the request's (OMPL copies them), but make it explicit.
+  vertices.front() = {sx, sy};
+  vertices.back() = {gx, gy};
+  result.path = densify(vertices, options_.waypoint_spacing_m);
+  result.length_m = pathLength(result.path);
+  double min_clearance = field.clearanceAt(sx, sy);
+  for (std::size_t i = 1; i < result.path.size(); ++i) {
+    const Waypoint a = result.path[i - 1], b = result.path[i];
+    const double length = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
+    const int n = std::max(1, static_cast<int>(std::ceil(length / (0.25 * res))));
+    for (int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      min_clearance = std::min(min_clearance, field.clearanceAt(a.x_m + t * (b.x_m - a.x_m),
+                                                                a.y_m + t * (b.y_m - a.y_m)));
+    }
+  }
+  result.min_clearance_m = min_clearance;
+  result.status = PlanStatus::Solved;
   return result;
 }
 

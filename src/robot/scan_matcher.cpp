@@ -161,6 +161,7 @@ void ScanMatcher::reset() {
   map_->rebuild();
   correction_ = {};
   last_keyframe_pose_ = {};
+  last_match_odometry_.reset();
 }
 
 void ScanMatcher::addKeyframe(const LaserScan& scan, const Pose2D& pose) {
@@ -345,6 +346,17 @@ ScanMatchResult ScanMatcher::update(const LaserScan& scan, const Pose2D& odometr
     }
     return r;
   }
+  if (last_match_odometry_ &&
+      std::hypot(odometry_pose.x_m - last_match_odometry_->x_m,
+                 odometry_pose.y_m - last_match_odometry_->y_m) < options_.match_translation_m &&
+      std::abs(angleDiff(odometry_pose.yaw_rad, last_match_odometry_->yaw_rad)) <
+          options_.match_rotation_rad) {
+    ScanMatchResult r;
+    r.pose = prediction;
+    r.status = ScanMatchStatus::Skipped;
+    return r;
+  }
+  last_match_odometry_ = odometry_pose;
   ScanMatchResult r = align(scan, prediction);
   if (r.accepted) {
     correction_ = compose(r.pose, inverse(odometry_pose));

@@ -50,6 +50,25 @@ struct CycleRecord {
 /// Period of MissionSummary::explored_timeline (simulated seconds).
 inline constexpr double kTimelinePeriodS = 10.0;
 
+/// Where a mission's wall-clock time went (seconds of run()'s thread, measured with
+/// steady_clock around each module's call; reported, never used by the mission).
+struct MissionProfile {
+  double sim_s = 0.0;           ///< Simulator::step: physics, hazards, every sensor
+  double scan_match_s = 0.0;    ///< ScanMatcher::update
+  double mapping_s = 0.0;       ///< OccupancyMapper::integrate
+  double elevation_s = 0.0;     ///< OctoMap integration and detection ahead
+  double frontiers_s = 0.0;     ///< FrontierExplorer::update
+  double navigation_s = 0.0;    ///< Navigator::update: planning, path checks, following
+  double victims_s = 0.0;       ///< VictimManager::update (photos included)
+  double snapshot_s = 0.0;      ///< building the context snapshot (S → Td/c)
+  double reasoning_s = 0.0;     ///< Reasoner::cycle (R)
+  double logging_s = 0.0;       ///< snapshots.jsonl and decisions.jsonl
+  std::size_t plans = 0;        ///< planner calls (Navigator::stats)
+  std::size_t plans_failed = 0;
+  std::uint64_t plan_iterations = 0;
+  std::size_t frontier_updates = 0;
+};
+
 /// The outcome of run().
 struct MissionSummary {
   std::uint64_t seed = 0;
@@ -82,6 +101,7 @@ struct MissionSummary {
   std::size_t failed_cycles = 0;
   std::size_t parameter_changes = 0;  ///< lines of type "change" in decisions.jsonl
   double wall_s = 0.0;                ///< wall-clock time of run() (reported, never used)
+  MissionProfile profile;
   /// One JSON object (the shape of summary.json).
   std::string toJson() const;
 };

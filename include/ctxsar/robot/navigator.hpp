@@ -94,6 +94,13 @@ struct NavigatorOutput {
   bool replanned = false;  ///< a new path was adopted in this step
 };
 
+/// Running totals of the navigator's planning (for profiles and tests).
+struct NavigatorStats {
+  std::size_t plans = 0;         ///< planner calls
+  std::size_t plans_failed = 0;  ///< calls that found no path
+  std::uint64_t iterations = 0;  ///< planner iterations, summed
+};
+
 /// Owned and stepped by the S loop's thread; the const getters may be called concurrently with
 /// each other, not with update(), setGoal() or setParams().
 class Navigator {
@@ -142,6 +149,7 @@ class Navigator {
   /// Spots remembered by the fine recovery as obstacles (world frame).
   const std::vector<Waypoint>& stallObstacles() const { return stall_obstacles_; }
   const NavigatorOutput& lastOutput() const { return last_; }
+  const NavigatorStats& stats() const { return stats_; }
   const NavigatorOptions& options() const { return options_; }
 
  private:
@@ -183,6 +191,7 @@ class Navigator {
 
   VelocityCommand last_cmd_;
   NavigatorOutput last_;
+  NavigatorStats stats_;
 };
 
 }  // namespace ctxsar::robot

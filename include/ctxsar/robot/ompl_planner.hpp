@@ -27,9 +27,13 @@ struct OmplPlannerOptions {
   /// below this; the start and the goal must be at least this far from obstacles.
   double robot_radius_m = 0.25;
   /// Extra clearance demanded on top of robot_radius_m away from the start and the goal (the
-  /// "inflation" of a costmap). Within inflation_m of the start or the goal the requirement
-  /// ramps down to what those points have, so a robot standing close to a wall can leave it.
+  /// "inflation" of a costmap). Near the start or the goal the requirement relaxes to what
+  /// those points have, so a robot standing close to a wall, or in a doorway, can leave it.
   double inflation_m = 0.30;
+  /// Within this distance of the start and of the goal the requirement is only the clearance
+  /// those points have (at least the footprint); beyond, it ramps up at 1 m per metre. Without
+  /// it a robot that reached a 1.4 m doorway could never plan out of it with the coarse setup.
+  double release_m = 1.0;
   /// Distance between collision checks along a motion, in cells of the map. Clamped at plan time
   /// so that no motion between two valid states can cross an obstacle cell (see plan()).
   double check_step_cells = 1.0;
@@ -76,7 +80,10 @@ class OmplPlanner final : public PathPlanner {
   explicit OmplPlanner(OmplPlannerOptions options);
 
   /// Status checks first, in this order: StartOffMap, StartInCollision, GoalOffMap,
-  /// GoalInCollision (clearance below robot_radius_m); then the search. Throws
+  /// GoalInCollision (clearance below robot_radius_m); then a reachability check (an
+  /// 8-connected chain of cells meeting the clearance requirement must link start and goal,
+  /// else NoPathFound with no iterations spent); then the search. The clearance field is built
+  /// per attempt on the search box only (plus a 2 m pad). Throws
   /// ctxsar::LogicError on an empty or inconsistent grid, a non-finite start or goal, or a grid
   /// so coarse that no check step guarantees that motions never cross an obstacle cell
   /// (robot_radius_m <= 0.92 * resolution).
@@ -89,7 +96,16 @@ class OmplPlanner final : public PathPlanner {
   /// request.is_critical is ignored here.
   PlanResult plan(const ClearanceField& field, const PlanRequest& request) const;
 
+  /// An axis-aligned box of the world frame (m): where one attempt samples.
+  struct Box {
+    double x0, y0, x1, y1;
+  };
+
  private:
+  /// One attempt: the status checks, the reachability check, then the OMPL search in `box`.
+  PlanResult planInBox(const ClearanceField& field, const PlanRequest& request, const Box& box,
+                       std::size_t attempt) const;
+
   OmplPlannerOptions options_;
 };
 

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <ctxsar/robot/laser_scan.hpp>
 #include <memory>
+#include <optional>
 
 namespace ctxsar::robot {
 
@@ -28,6 +29,11 @@ struct ScanMatcherOptions {
   double keyframe_rotation_rad = 0.26;  ///< ... or turning this much (15°)
   int max_keyframes = 8;                ///< the local map's size, oldest dropped first
   double normal_neighbour_max_m = 0.3;  ///< beam neighbours farther apart give no line
+  /// A match runs only once odometry moved this far, or turned match_rotation_rad, since the
+  /// last match (or attempt): odometry drifts only with motion, and at 10 Hz consecutive scans
+  /// of a slow robot overlap almost entirely. 0 matches every scan.
+  double match_translation_m = 0.2;
+  double match_rotation_rad = 0.08;
 };
 
 /// Table 2's `scan_match` switch, set by the context layer.
@@ -43,6 +49,7 @@ enum class ScanMatchStatus {
   NoReference,         ///< first scan: nothing to match against yet (becomes the reference)
   NotEnoughPoints,     ///< too few returns or inliers (e.g. an all-NaN scan); pose unchanged
   CorrectionTooLarge,  ///< the result jumped beyond max_correction_*; pose unchanged
+  Skipped,  ///< odometry moved less than match_* since the last match: the last correction holds
 };
 
 /// The outcome of one match.
@@ -99,6 +106,7 @@ class ScanMatcher {
   ScanMatcherParams params_;
   Pose2D correction_;
   Pose2D last_keyframe_pose_;
+  std::optional<Pose2D> last_match_odometry_;  ///< odometry at the last match attempt
   std::unique_ptr<LocalMap> map_;
 };
 

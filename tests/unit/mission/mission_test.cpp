@@ -86,7 +86,16 @@ TEST_F(MissionTest, SameSeedSameSummaryAndSameSnapshotBytes) {
   EXPECT_TRUE(la == slurp(root_ / "b/snapshots.jsonl"))
       << "snapshots.jsonl differs between two runs of seed 3";
   const std::string sa = slurp(root_ / "a/summary.json");
-  EXPECT_EQ(sa, slurp(root_ / "b/summary.json"));
+  // Everything but the wall-clock measurements (wall_s, profile's *_s) is equal.
+  auto untimed = [](const std::string& text) {
+    auto j = nlohmann::json::parse(text);
+    j.erase("wall_s");
+    for (auto it = j["profile"].begin(); it != j["profile"].end();)
+      it = it.key().ends_with("_s") ? j["profile"].erase(it) : std::next(it);
+    return j;
+  };
+  EXPECT_EQ(untimed(sa), untimed(slurp(root_ / "b/summary.json")));
+  EXPECT_GT(untimed(sa)["profile"].size(), 0u);  // the counts stay
   EXPECT_TRUE(la != slurp(root_ / "c/snapshots.jsonl")) << "another seed gave the same mission";
   // The robot did something.
   const auto j = nlohmann::json::parse(sa);

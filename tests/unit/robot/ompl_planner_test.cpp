@@ -84,7 +84,7 @@ TEST(OmplPlanner, GapNarrowerThanTheCoarseInflationIsPassableOnlyForTheFineSetup
   const auto rc = coarse.plan(g, q);
   EXPECT_EQ(rc.status, PlanStatus::NoPathFound);
   EXPECT_TRUE(rc.path.empty());
-  EXPECT_GT(rc.iterations, 0u);
+  EXPECT_EQ(rc.iterations, 0u);  // no chain of cells with 0.55 m clearance: no search at all
   const auto rf = fine.plan(g, q);
   expectSoundPath(g, rf, q, 0.25);
   EXPECT_GE(rf.min_clearance_m, 0.25 + 0.05 - 1e-9);

@@ -109,8 +109,12 @@ TEST(ScanMatcher, AlignRecoversOffsetsInEveryDirectionWithNoise) {
 
 TEST(ScanMatcher, KeepsDriftBoundedAlongAPath) {
   // Odometry over-reads distance by 5% and drifts 0.5°/step in heading; the matcher must keep
-  // the pose within a few centimetres while raw odometry wanders off by decimetres.
-  ScanMatcher m;
+  // the pose within a few centimetres while raw odometry wanders off by decimetres. Every scan
+  // is matched here (the default skips scans within 0.2 m: see the next test).
+  ScanMatcherOptions every_scan;
+  every_scan.match_translation_m = 0.0;
+  every_scan.match_rotation_rad = 0.0;
+  ScanMatcher m(every_scan);
   std::mt19937 rng(11);
   Pose2D truth{2.0, 2.0, 0.3}, odom = truth;
   double worst = 0.0, odom_err = 0.0;
@@ -125,6 +129,30 @@ TEST(ScanMatcher, KeepsDriftBoundedAlongAPath) {
   EXPECT_GT(odom_err, 0.3);
   EXPECT_LT(worst, 0.05);
   EXPECT_GE(m.keyframeCount(), 4u);
+}
+
+TEST(ScanMatcher, SkipsScansUntilOdometryMovedThenMatchesAgain) {
+  ScanMatcher m;  // defaults: match after 0.2 m or 0.08 rad of odometry
+  const Pose2D p0{4.0, 3.0, 0.2};
+  m.update(castScan(room(), p0), p0);
+  const Pose2D truth1{4.3, 3.1, 0.25};
+  const Pose2D odom1{truth1.x_m + 0.1, truth1.y_m - 0.05, truth1.yaw_rad};
+  const ScanMatchResult r1 = m.update(castScan(room(), truth1), odom1);
+  ASSERT_TRUE(r1.accepted);
+  // 5 cm of odometry later: skipped, the correction found at r1 carries the prediction.
+  const Pose2D truth2 = compose(truth1, Pose2D{0.05, 0.0, 0.0});
+  const Pose2D odom2 = compose(odom1, Pose2D{0.05, 0.0, 0.0});
+  const ScanMatchResult r2 = m.update(castScan(room(), truth2), odom2);
+  EXPECT_EQ(r2.status, ScanMatchStatus::Skipped);
+  EXPECT_FALSE(r2.accepted);
+  EXPECT_NEAR(r2.pose.x_m, truth2.x_m, 0.02);
+  EXPECT_NEAR(r2.pose.y_m, truth2.y_m, 0.02);
+  // 0.25 m from the last match: matched again.
+  const Pose2D odom3 = compose(odom1, Pose2D{0.25, 0.0, 0.0});
+  const Pose2D truth3 = compose(truth1, Pose2D{0.25, 0.0, 0.0});
+  const ScanMatchResult r3 = m.update(castScan(room(), truth3), odom3);
+  EXPECT_TRUE(r3.accepted);
+  EXPECT_NEAR(r3.pose.x_m, truth3.x_m, 0.01);
 }
 
 TEST(ScanMatcher, ACorridorIsDegenerateAlongItsAxis) {
