@@ -193,13 +193,15 @@ void registerExperimentCommand(CLI::App& app, Runner& run) {
                 "run only shard I of N (1-based): seed pairs i with (i - 1) mod N = I - 1");
 
   auto margs = std::make_shared<MergeArgs>();
-  auto* m = e->add_subcommand("merge", "Combine the outputs of several experiments (shards) into one report");
+  auto* m = e->add_subcommand(
+      "merge", "Combine the outputs of several experiments (shards) into one report");
   m->add_option("DIR", margs->dirs, "experiment output folders (each with summary.json and runs/)")
       ->required()
       ->check(CLI::ExistingDirectory);
   m->add_option("--out", margs->out, "output folder of the merged report")->required();
-  m->footer("Exit codes: 0 success, 1 a merged run had failed, 2 bad input (e.g. shards with\n"
-            "different world, rules or duration).");
+  m->footer(
+      "Exit codes: 0 success, 1 a merged run had failed, 2 bad input (e.g. shards with\n"
+      "different world, rules or duration).");
   m->callback([&run, margs] { run = [margs] { return runMerge(*margs); }; });
   e->callback([&run, args, m] {
     if (m->parsed()) return;

@@ -31,7 +31,8 @@ using Clock = std::chrono::steady_clock;
 
 std::string normal(const fs::path& p) { return p.lexically_normal().string(); }
 
-std::string readTail(const fs::path& file, std::size_t max_lines = 15, std::size_t max_chars = 2000) {
+std::string readTail(const fs::path& file, std::size_t max_lines = 15,
+                     std::size_t max_chars = 2000) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return "";
   std::stringstream ss;
@@ -100,8 +101,10 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
   const std::string out = (dir / "stdout.log").string();
   const std::string err = (dir / "stderr.log").string();
   posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
   sigset_t none, defaults;
@@ -112,7 +115,11 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
   sigaddset(&defaults, SIGPIPE);
   posix_spawnattr_setsigmask(&attr, &none);
   posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  // Each child leads its own process group, so that a stop reaches whatever it started too
+  // (kill(-pid)), and a terminal's Ctrl-C reaches only the experiment, which then stops them.
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr,
+                           POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -151,8 +158,8 @@ std::pair<std::size_t, std::size_t> parseShard(const std::string& text) {
   unsigned long i = 0, n = 0;
   char slash = 0;
   std::istringstream in(text);
-  if (!(in >> i >> slash >> n) || slash != '/' || !in.eof() || text.find('-') != std::string::npos ||
-      i < 1 || n < 1 || i > n) {
+  if (!(in >> i >> slash >> n) || slash != '/' || !in.eof() ||
+      text.find('-') != std::string::npos || i < 1 || n < 1 || i > n) {
     throw InputError("", 0, "--shard expects I/N with 1 <= I <= N (e.g. 2/8), got '" + text + "'");
   }
   return {i, n};
@@ -165,8 +172,8 @@ std::vector<PlannedRun> planRuns(const CampaignOptions& o) {
     const std::uint64_t seed = o.first_seed + i - 1;
     for (const auto& [system, rules] :
          {std::pair{kContext, &o.rules_context}, std::pair{kContextFree, &o.rules_free}}) {
-      plan.push_back({system, seed, *rules,
-                      o.out_dir / "runs" / system / ("seed-" + std::to_string(seed))});
+      plan.push_back(
+          {system, seed, *rules, o.out_dir / "runs" / system / ("seed-" + std::to_string(seed))});
     }
   }
   return plan;
@@ -208,7 +215,9 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
   std::map<std::size_t, FailedRun> failures;
   std::vector<Child> running;
   std::size_t next = 0, done_now = 0;
+  auto last_report = Clock::now();
   const auto report = [&] {
+    last_report = Clock::now();
     if (!on_progress) return;
     Progress p;
     p.done = result.skipped + done_now;
@@ -218,8 +227,8 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     const std::size_t ended = done_now + failures.size();
     if (ended > 0) {
-      p.eta_s = elapsed / static_cast<double>(ended) *
-                static_cast<double>(p.total - p.done - p.failed);
+      p.eta_s =
+          elapsed / static_cast<double>(ended) * static_cast<double>(p.total - p.done - p.failed);
     }
     on_progress(p);
   };
@@ -248,7 +257,7 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
     }
     if (running.empty()) break;
     if (stop) {
-      for (const Child& c : running) kill(c.pid, SIGTERM);
+      for (const Child& c : running) kill(-c.pid, SIGTERM);
       for (const Child& c : running) {
         int status = 0;
         while (waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
@@ -287,8 +296,8 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
       it = running.erase(it);
       changed = true;
     }
-    if (changed) {
-      report();
+    if (changed || Clock::now() - last_report > std::chrono::seconds(1)) {
+      report();  // at least once a second, so that the ETA moves
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
@@ -310,7 +319,8 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
     seeds.insert(plan[k].seed);
     if (!finished[k]) continue;
     RunRecord rec = readRunSummary(plan[k].dir / "summary.json");
-    (plan[k].system == std::string(kContext) ? d.context : d.context_free).push_back(std::move(rec));
+    (plan[k].system == std::string(kContext) ? d.context : d.context_free)
+        .push_back(std::move(rec));
   }
   d.settings.seeds.assign(seeds.begin(), seeds.end());
   for (auto& [k, f] : failures) d.failed.push_back(f);
@@ -330,7 +340,9 @@ ExperimentData mergeExperiments(const std::vector<fs::path>& dirs) {
   for (const fs::path& dir : dirs) {
     const fs::path file = dir / "summary.json";
     std::ifstream in(file);
-    if (!in) throw InputError(file.string(), 0, "no experiment summary (is this an experiment's --out folder?)");
+    if (!in)
+      throw InputError(file.string(), 0,
+                       "no experiment summary (is this an experiment's --out folder?)");
     json j;
     try {
       j = json::parse(in);
@@ -347,14 +359,16 @@ ExperimentData mergeExperiments(const std::vector<fs::path>& dirs) {
       const ExperimentSettings& a = d.settings;
       auto mismatch = [&](const char* what, const std::string& x, const std::string& y) {
         throw InputError("", 0,
-                         std::string("cannot merge: ") + what + " differs: " + first_dir + " has " + x +
-                             ", " + dir.string() + " has " + y);
+                         std::string("cannot merge: ") + what + " differs: " + first_dir + " has " +
+                             x + ", " + dir.string() + " has " + y);
       };
       if (a.world != s.world) mismatch("world", a.world, s.world);
-      if (a.rules_context != s.rules_context) mismatch("context rules", a.rules_context, s.rules_context);
+      if (a.rules_context != s.rules_context)
+        mismatch("context rules", a.rules_context, s.rules_context);
       if (a.rules_free != s.rules_free) mismatch("context-free rules", a.rules_free, s.rules_free);
       if (a.duration_s != s.duration_s) {
-        mismatch("duration", std::to_string(a.duration_s) + " s", std::to_string(s.duration_s) + " s");
+        mismatch("duration", std::to_string(a.duration_s) + " s",
+                 std::to_string(s.duration_s) + " s");
       }
     }
     seeds.insert(s.seeds.begin(), s.seeds.end());

@@ -41,7 +41,8 @@ void writePng(cairo_surface_t* s, const fs::path& png) {
   cairo_surface_flush(s);
   const cairo_status_t st = cairo_surface_write_to_png(s, png.c_str());
   if (st != CAIRO_STATUS_SUCCESS) {
-    throw InputError(png.string(), 0, std::string("cannot write PNG: ") + cairo_status_to_string(st));
+    throw InputError(png.string(), 0,
+                     std::string("cannot write PNG: ") + cairo_status_to_string(st));
   }
 }
 
@@ -145,7 +146,8 @@ void frame(cairo_t* cr, const Axes& a, const std::string& title, const std::stri
   text(cr, 22, (a.top + a.bottom) / 2, ylabel, 0.5, 0.0, 15, false, -std::numbers::pi / 2);
 }
 
-void legend(cairo_t* cr, double x, double y, const std::vector<std::pair<std::string, const double*>>& items,
+void legend(cairo_t* cr, double x, double y,
+            const std::vector<std::pair<std::string, const double*>>& items,
             bool dashed_last = false, const std::string& dashed_label = "") {
   double yy = y;
   for (const auto& [label, rgb] : items) {
@@ -208,16 +210,16 @@ void drawBoxPlots(const std::vector<double>& context, const std::vector<double>&
   Axes a = paddedRange(0, 2, lo, hi);
   a.left = 110;
   frame(cr.get(), a, "Box plots (Fig. 3 analog)", "", sample_label, false);
-  const std::pair<const std::vector<double>*, const double*> systems[] = {{&context, kContextRgb},
-                                                                         {&context_free, kFreeRgb}};
+  const std::pair<const std::vector<double>*, const double*> systems[] = {
+      {&context, kContextRgb}, {&context_free, kFreeRgb}};
   const char* names[] = {"context-based", "context-free"};
   for (int k = 0; k < 2; ++k) {
     const std::vector<double>& v = *systems[k].first;
     const double* rgb = systems[k].second;
     const double cx = a.px(0.5 + k);
     const double half = 80;
-    text(cr.get(), cx, a.bottom + 12, std::string(names[k]) + " (n = " + std::to_string(v.size()) + ")",
-         0.5, 0.0, 15);
+    text(cr.get(), cx, a.bottom + 12,
+         std::string(names[k]) + " (n = " + std::to_string(v.size()) + ")", 0.5, 0.0, 15);
     if (v.empty()) {
       noData(cr.get(), cx, (a.top + a.bottom) / 2);
       continue;
@@ -357,14 +359,16 @@ void drawNormalFits(const std::vector<double>& context, const std::vector<double
   auto label = [](const char* name, const Fit& f) {
     char buf[160];
     if (f.ok) {
-      std::snprintf(buf, sizeof buf, "%s: n = %zu, mean %.0f, sd %.0f", name, f.v->size(), f.mean, f.sd);
+      std::snprintf(buf, sizeof buf, "%s: n = %zu, mean %.0f, sd %.0f", name, f.v->size(), f.mean,
+                    f.sd);
     } else {
       std::snprintf(buf, sizeof buf, "%s: n = %zu (no fit)", name, f.v->size());
     }
     return std::string(buf);
   };
-  legend(c, a.left + 16, a.top + 18,
-         {{label("context-based", fits[0]), kContextRgb}, {label("context-free", fits[1]), kFreeRgb}});
+  legend(
+      c, a.left + 16, a.top + 18,
+      {{label("context-based", fits[0]), kContextRgb}, {label("context-free", fits[1]), kFreeRgb}});
   writePng(s.get(), png);
 }
 
@@ -384,9 +388,11 @@ void drawTimelines(const ExperimentData& data, const fs::path& png) {
   }
   Axes a = paddedRange(0, tmax, 0, amax > 0 ? amax : 1.0);
   a.y0 = 0;
-  frame(c, a, "Explored area over time, every run", "simulated time (s)", "explored area (m²)", true);
+  frame(c, a, "Explored area over time, every run", "simulated time (s)", "explored area (m²)",
+        true);
   const bool any = !data.context.empty() || !data.context_free.empty();
-  for (const auto& [runs, rgb] : {std::pair{&data.context_free, kFreeRgb}, std::pair{&data.context, kContextRgb}}) {
+  for (const auto& [runs, rgb] :
+       {std::pair{&data.context_free, kFreeRgb}, std::pair{&data.context, kContextRgb}}) {
     for (const RunRecord& r : *runs) {
       if (r.explored_timeline.empty()) continue;
       setRgb(c, rgb, 0.8);
@@ -436,7 +442,8 @@ void drawMapsSideBySide(const fs::path& left_png, const std::string& left_captio
     Surface img(cairo_image_surface_create_from_png(p.c_str()));
     if (cairo_surface_status(img.get()) != CAIRO_STATUS_SUCCESS) {
       throw InputError(p.string(), 0,
-                       std::string("cannot read PNG: ") + cairo_status_to_string(cairo_surface_status(img.get())));
+                       std::string("cannot read PNG: ") +
+                           cairo_status_to_string(cairo_surface_status(img.get())));
     }
     return img;
   };
@@ -444,7 +451,8 @@ void drawMapsSideBySide(const fs::path& left_png, const std::string& left_captio
   const Surface r = load(right_png);
   const double panel_h = 700, caption_h = 40, gap = 20;
   auto scaled_w = [&](cairo_surface_t* img) {
-    return panel_h * cairo_image_surface_get_width(img) / std::max(1, cairo_image_surface_get_height(img));
+    return panel_h * cairo_image_surface_get_width(img) /
+           std::max(1, cairo_image_surface_get_height(img));
   };
   const double wl = scaled_w(l.get()), wr = scaled_w(r.get());
   const int width = static_cast<int>(std::ceil(wl + wr + 3 * gap));
@@ -454,8 +462,8 @@ void drawMapsSideBySide(const fs::path& left_png, const std::string& left_captio
   cairo_t* c = cr.get();
   background(c);
   double x = gap;
-  for (const auto& [img, caption, w, rgb] :
-       {std::tuple{l.get(), &left_caption, wl, kContextRgb}, std::tuple{r.get(), &right_caption, wr, kFreeRgb}}) {
+  for (const auto& [img, caption, w, rgb] : {std::tuple{l.get(), &left_caption, wl, kContextRgb},
+                                             std::tuple{r.get(), &right_caption, wr, kFreeRgb}}) {
     setRgb(c, rgb);
     text(c, x + w / 2, gap + caption_h / 2, *caption, 0.5, 0.5, 20, true);
     cairo_save(c);

@@ -72,8 +72,8 @@ json statsOrNote(const std::vector<double>& a, const std::vector<double>& b,
   try {
     return toJson(compareSamples(a, b, options));
   } catch (const InputError& e) {
-    *note = e.message() + " (context " + std::to_string(a.size()) +
-            " runs, context-free " + std::to_string(b.size()) + " runs)";
+    *note = e.message() + " (context " + std::to_string(a.size()) + " runs, context-free " +
+            std::to_string(b.size()) + " runs)";
     return nullptr;
   }
 }
@@ -123,7 +123,8 @@ const RunRecord* bySeed(const std::vector<RunRecord>& runs, std::uint64_t seed) 
 }
 
 void table5(std::ostream& out, const std::vector<RunRecord>& c, const std::vector<RunRecord>& nc,
-            const std::vector<int>& checkpoints, const char* c_name, const char* nc_name) {
+            const std::vector<int>& checkpoints, bool final_column, const char* c_name,
+            const char* nc_name) {
   std::vector<std::uint64_t> seeds;
   for (const auto* runs : {&c, &nc}) {
     for (const RunRecord& r : *runs) seeds.push_back(r.seed);
@@ -134,11 +135,12 @@ void table5(std::ostream& out, const std::vector<RunRecord>& c, const std::vecto
   out << "| seed |";
   for (const char* sys : {c_name, nc_name}) {
     for (int t : checkpoints) out << " " << sys << " " << checkpointLabel(t) << " |";
-    out << " " << sys << " final | " << sys << " victims |";
+    if (final_column) out << " " << sys << " final |";
+    out << " " << sys << " victims |";
   }
   out << "\n|---|";
   for (int k = 0; k < 2; ++k) {
-    for (std::size_t i = 0; i < checkpoints.size() + 2; ++i) out << "---:|";
+    for (std::size_t i = 0; i < checkpoints.size() + (final_column ? 2 : 1); ++i) out << "---:|";
   }
   out << "\n";
   for (std::uint64_t seed : seeds) {
@@ -146,26 +148,29 @@ void table5(std::ostream& out, const std::vector<RunRecord>& c, const std::vecto
     for (const auto* runs : {&c, &nc}) {
       const RunRecord* r = bySeed(*runs, seed);
       for (int t : checkpoints) out << " " << (r ? areaCell(*r, t) : "–") << " |";
-      if (r) {
-        std::string fin = fixed(r->explored_final_m2, 2);
-        if (r->stalled) fin += " (stalled)";
-        out << " " << fin << " | " << r->victims_photographed << " |";
-      } else {
-        out << " – | – |";
+      if (final_column) {
+        std::string fin = r ? fixed(r->explored_final_m2, 2) : "–";
+        if (r && r->stalled) fin += " (stalled)";
+        out << " " << fin << " |";
       }
+      out << " " << (r ? std::to_string(r->victims_photographed) : "–") << " |";
     }
     out << "\n";
   }
   out << "| **average (± MAD)** |";
   for (const auto* runs : {&c, &nc}) {
     for (int t : checkpoints) {
-      out << " " << meanMad(values(*runs, [t](const RunRecord& r) { return r.explored_m2.at(t); }), 2)
+      out << " "
+          << meanMad(values(*runs, [t](const RunRecord& r) { return r.explored_m2.at(t); }), 2)
           << " |";
     }
-    out << " " << meanMad(values(*runs, [](const RunRecord& r) { return r.explored_final_m2; }), 2)
-        << " | "
-        << meanMad(values(*runs,
-                          [](const RunRecord& r) { return double(r.victims_photographed); }),
+    if (final_column) {
+      out << " "
+          << meanMad(values(*runs, [](const RunRecord& r) { return r.explored_final_m2; }), 2)
+          << " |";
+    }
+    out << " "
+        << meanMad(values(*runs, [](const RunRecord& r) { return double(r.victims_photographed); }),
                    2)
         << " |";
   }
@@ -185,19 +190,18 @@ void statsBlock(std::ostream& out, const json& s) {
       << " |\n";
   out << "| Lilliefors p (Monte Carlo) | " << num(a.at("lilliefors_p"), 4) << " | "
       << num(b.at("lilliefors_p"), 4) << " |\n";
-  out << "| Lilliefors p (capped at 0.5, as MATLAB) | "
-      << num(a.at("lilliefors").at("p_capped"), 4) << " | "
-      << num(b.at("lilliefors").at("p_capped"), 4) << " |\n";
+  out << "| Lilliefors p (capped at 0.5, as MATLAB) | " << num(a.at("lilliefors").at("p_capped"), 4)
+      << " | " << num(b.at("lilliefors").at("p_capped"), 4) << " |\n";
   const json& ga = a.at("grubbs");
   const json& gb = b.at("grubbs");
-  out << "| Grubbs candidate (run #, value) | " << ga.at("index") << ", "
-      << num(ga.at("value"), 2) << " | " << gb.at("index") << ", " << num(gb.at("value"), 2)
-      << " |\n";
+  out << "| Grubbs candidate (run #, value) | " << ga.at("index") << ", " << num(ga.at("value"), 2)
+      << " | " << gb.at("index") << ", " << num(gb.at("value"), 2) << " |\n";
   out << "| Grubbs G | " << num(ga.at("G"), 4) << " | " << num(gb.at("G"), 4) << " |\n";
   out << "| Grubbs U | " << num(ga.at("U"), 4) << " | " << num(gb.at("U"), 4) << " |\n";
   out << "| Grubbs p (one-sided) | " << num(ga.at("p"), 4) << " | " << num(gb.at("p"), 4)
       << " |\n\n";
-  out << "| Welch's t-test, context vs context-free | t | df | p (two-sided) |\n|---|---:|---:|---:|\n";
+  out << "| Welch's t-test, context vs context-free | t | df | p (two-sided) "
+         "|\n|---|---:|---:|---:|\n";
   for (const char* key : {"welch", "welch_trimmed"}) {
     const json& w = s.at(key);
     out << "| " << (std::string(key) == "welch" ? "full samples" : "without each Grubbs candidate")
@@ -236,12 +240,14 @@ RunRecord readRunSummary(const fs::path& summary_json) {
   RunRecord r;
   try {
     const json& seed = need(j, "seed", where);
-    if (!seed.is_number_unsigned()) throw InputError(where, 0, "\"seed\" must be an unsigned integer");
+    if (!seed.is_number_unsigned())
+      throw InputError(where, 0, "\"seed\" must be an unsigned integer");
     r.seed = seed.get<std::uint64_t>();
     for (const auto& [k, v] : need(j, "explored_m2", where).items()) {
       int t = 0;
       if (std::sscanf(k.c_str(), "%d", &t) != 1 || !v.is_number()) {
-        throw InputError(where, 0, "\"explored_m2\" must map seconds to numbers, got \"" + k + "\"");
+        throw InputError(where, 0,
+                         "\"explored_m2\" must map seconds to numbers, got \"" + k + "\"");
       }
       r.explored_m2[t] = v.get<double>();
     }
@@ -310,8 +316,7 @@ std::string runsCsv(const ExperimentData& data) {
       }
       out << "," << r.victims_photographed << "," << r.victims_reported << ","
           << fixed(r.time_to_live_s, 1) << "," << (r.stalled ? "true" : "false") << ","
-          << csvField(r.fate) << "," << fixed(r.distance_m, 2) << "," << fixed(r.wall_s, 3)
-          << "\n";
+          << csvField(r.fate) << "," << fixed(r.distance_m, 2) << "," << fixed(r.wall_s, 3) << "\n";
     }
   }
   return out.str();
@@ -352,14 +357,10 @@ json summaryJson(const ExperimentData& data, const LillieforsOptions& options) {
         statsOrNote(values(data.context, ttl), values(data.context_free, ttl), options, &n);
   }
   const ExperimentSettings& s = data.settings;
-  j["settings"] = {{"world", s.world},
-                   {"rules_context", s.rules_context},
-                   {"rules_free", s.rules_free},
-                   {"duration_s", s.duration_s},
-                   {"seeds", s.seeds},
-                   {"runs", s.seeds.size()},
-                   {"shard", s.shard},
-                   {"checkpoints_s", checkpoints}};
+  j["settings"] = {{"world", s.world},           {"rules_context", s.rules_context},
+                   {"rules_free", s.rules_free}, {"duration_s", s.duration_s},
+                   {"seeds", s.seeds},           {"runs", s.seeds.size()},
+                   {"shard", s.shard},           {"checkpoints_s", checkpoints}};
   json failed = json::array();
   for (const FailedRun& f : data.failed) {
     failed.push_back({{"system", f.system},
@@ -373,8 +374,8 @@ json summaryJson(const ExperimentData& data, const LillieforsOptions& options) {
   return j;
 }
 
-std::pair<ExperimentSettings, std::vector<FailedRun>> settingsFromSummary(const json& summary,
-                                                                          const std::string& where) {
+std::pair<ExperimentSettings, std::vector<FailedRun>> settingsFromSummary(
+    const json& summary, const std::string& where) {
   try {
     const json& st = need(summary, "settings", where);
     ExperimentSettings s;
@@ -393,7 +394,8 @@ std::pair<ExperimentSettings, std::vector<FailedRun>> settingsFromSummary(const 
     }
     return {s, failed};
   } catch (const json::exception& e) {
-    throw InputError(where, 0, std::string("unexpected value in the experiment summary: ") + e.what());
+    throw InputError(where, 0,
+                     std::string("unexpected value in the experiment summary: ") + e.what());
   }
 }
 
@@ -416,11 +418,13 @@ const PaperTables& paperTables() {
        paperRun(7, 6663.03, 9232.87, 11071.57, 3, 0), paperRun(8, 6287.63, 6943.8, 7520.93, 2, 0),
        paperRun(9, 3908.43, 4627.73, 8094.13, 1, 0),
        paperRun(10, 7602.77, 10395.73, 11389.77, 2, 0)},
-      {paperRun(1, 5692.4, 10030.2, 10723.23, 1, 900), paperRun(2, 6562.4, 6641.47, 6641.47, 1, 600),
-       paperRun(3, 3134.07, 3721.5, 4426.9, 1, 900), paperRun(4, 7055.73, 7342.63, 7342.63, 1, 600),
-       paperRun(5, 6437.57, 6853.93, 9341.5, 1, 0), paperRun(6, 7960.6, 7968.27, 7968.27, 1, 600),
+      {paperRun(1, 5692.4, 10030.2, 10723.23, 1, 900),
+       paperRun(2, 6562.4, 6641.47, 6641.47, 1, 600), paperRun(3, 3134.07, 3721.5, 4426.9, 1, 900),
+       paperRun(4, 7055.73, 7342.63, 7342.63, 1, 600), paperRun(5, 6437.57, 6853.93, 9341.5, 1, 0),
+       paperRun(6, 7960.6, 7968.27, 7968.27, 1, 600),
        paperRun(7, 5908.93, 6103.77, 6103.77, 1, 600), paperRun(8, 4934.7, 4935.9, 4935.9, 1, 600),
-       paperRun(9, 6730.97, 8267.7, 8267.7, 1, 600), paperRun(10, 6084.87, 6088.57, 6088.57, 1, 600)},
+       paperRun(9, 6730.97, 8267.7, 8267.7, 1, 600),
+       paperRun(10, 6084.87, 6088.57, 6088.57, 1, 600)},
       14 * 60 + 20.0,
       8 * 60 + 12.0};
   return tables;
@@ -453,7 +457,8 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
   }
   std::vector<int> missing;
   for (int t : kCheckpointsS) {
-    if (std::find(checkpoints.begin(), checkpoints.end(), t) == checkpoints.end()) missing.push_back(t);
+    if (std::find(checkpoints.begin(), checkpoints.end(), t) == checkpoints.end())
+      missing.push_back(t);
   }
   if (!missing.empty()) {
     out << "> Checkpoints not reached by every run (the duration is " << fixed(s.duration_s, 0)
@@ -469,7 +474,9 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
   out << "\"(stalled)\": the run had ended in an unsolvable stall (fell into a hole, rolled over, "
          "or stalled for good) by that check. Average ± mean absolute deviation, as the paper "
          "prints them.\n\n";
-  table5(out, data.context, data.context_free, checkpoints, "C", "NC");
+  // A "final" column only when the mission went on past the last checkpoint.
+  const bool final_column = checkpoints.empty() || checkpoints.back() < s.duration_s - 1e-6;
+  table5(out, data.context, data.context_free, checkpoints, final_column, "C", "NC");
   out << "\n### Beside the paper\n\n";
   const PaperTables& p = paperTables();
   out << "| | paper C | ctxsar C | paper NC | ctxsar NC |\n|---|---:|---:|---:|---:|\n";
@@ -512,8 +519,9 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
       << " (±" << fixed(meanAbsDev(values(data.context_free, ttl)), 1) << " s) |\n\n";
 
   out << "## Statistics\n\n";
-  const std::string sample_label =
-      checkpoints.empty() ? "final explored area" : "explored area at " + checkpointLabel(checkpoints.back());
+  const std::string sample_label = checkpoints.empty()
+                                       ? "final explored area"
+                                       : "explored area at " + checkpointLabel(checkpoints.back());
   out << "As the paper (§5.2): Lilliefors' normality test, Grubbs' test of each sample's most "
          "extreme value, Welch's t-test on the full samples and after removing each Grubbs "
          "candidate. Sample: **"
@@ -532,8 +540,9 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
                "trimmed |\n|---|---:|---:|---:|---:|\n";
         header = true;
       }
-      out << "| " << checkpointLabel(std::stoi(k)) << " | " << fixed(v["a"]["mean"].get<double>(), 2)
-          << " | " << fixed(v["b"]["mean"].get<double>(), 2) << " | "
+      out << "| " << checkpointLabel(std::stoi(k)) << " | "
+          << fixed(v["a"]["mean"].get<double>(), 2) << " | "
+          << fixed(v["b"]["mean"].get<double>(), 2) << " | "
           << fixed(v["welch"]["p"].get<double>(), 4) << " | "
           << fixed(v["welch_trimmed"]["p"].get<double>(), 4) << " |\n";
     }
@@ -544,8 +553,8 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
     if (summary.contains(key) && !summary[key].is_null()) {
       const json& v = summary[key];
       out << "Welch's test on " << name << ": mean C " << fixed(v["a"]["mean"].get<double>(), 2)
-          << ", mean NC " << fixed(v["b"]["mean"].get<double>(), 2) << ", p = "
-          << fixed(v["welch"]["p"].get<double>(), 4) << ".\n\n";
+          << ", mean NC " << fixed(v["b"]["mean"].get<double>(), 2)
+          << ", p = " << fixed(v["welch"]["p"].get<double>(), 4) << ".\n\n";
     }
   }
   out << "The paper: Lilliefors p = 0.3692 (C) and 0.5 (NC); Grubbs C4 (p = 0.4192, G = 1.6288, "
@@ -563,7 +572,8 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
       std::string esc;
       for (char c : tail) esc += c == '|' ? std::string("\\|") : std::string(1, c);
       out << "| " << f.system << " | " << f.seed << " | "
-          << (f.signal ? "signal " + std::to_string(f.signal) : "status " + std::to_string(f.exit_code))
+          << (f.signal ? "signal " + std::to_string(f.signal)
+                       : "status " + std::to_string(f.exit_code))
           << " | " << esc << " |\n";
     }
     out << "\n";
@@ -597,9 +607,9 @@ std::vector<fs::path> writeOutputs(const ExperimentData& data, const fs::path& o
   const std::vector<int> checkpoints = commonCheckpoints(data);
   const auto [label, a] = headlineSample(data.context, checkpoints);
   const auto b = headlineSample(data.context_free, checkpoints).second;
-  const std::string sample_label = label == "final"
-                                       ? "final explored area (m²)"
-                                       : "explored area at " + checkpointLabel(std::stoi(label)) + " (m²)";
+  const std::string sample_label =
+      label == "final" ? "final explored area (m²)"
+                       : "explored area at " + checkpointLabel(std::stoi(label)) + " (m²)";
   drawBoxPlots(a, b, sample_label, out_dir / "fig_boxplot.png");
   figures.push_back(out_dir / "fig_boxplot.png");
   drawNormalFits(a, b, sample_label, out_dir / "fig_normal_fits.png");

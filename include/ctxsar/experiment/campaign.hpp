@@ -72,10 +72,10 @@ struct Progress {
 
 /// What happened.
 struct CampaignResult {
-  ExperimentData data;        ///< the finished runs of this shard, the failures, the settings
-  std::size_t spawned = 0;    ///< children started by this call
-  std::size_t skipped = 0;    ///< runs already finished before this call
-  bool interrupted = false;   ///< a stop was requested before every run was done
+  ExperimentData data;       ///< the finished runs of this shard, the failures, the settings
+  std::size_t spawned = 0;   ///< children started by this call
+  std::size_t skipped = 0;   ///< runs already finished before this call
+  bool interrupted = false;  ///< a stop was requested before every run was done
   double wall_s = 0.0;
 };
 
@@ -86,9 +86,9 @@ class Campaign {
   explicit Campaign(CampaignOptions options);
 
   /// Runs every unfinished mission of the shard. Polls `stop` (set it from a signal handler):
-  /// once true, no child is started, running children get SIGTERM and are reaped, and their
-  /// folders stay unfinished. `on_progress` is called after every start and end.
-  /// Writes OUT/campaign.json (the settings) first.
+  /// once true, no child is started, running children (each its own process group) get SIGTERM and
+  /// are reaped, and their folders stay unfinished. `on_progress` is called after every start and
+  /// end. Writes OUT/campaign.json (the settings) first.
   /// @throws ctxsar::InputError when OUT/campaign.json exists with other settings (world, rules,
   ///         duration), or a folder cannot be created or a child cannot be spawned.
   CampaignResult run(const std::atomic<bool>& stop,

@@ -45,7 +45,7 @@ struct RunRecord {
   bool stalled = false;         ///< the mission ended in an unsolvable stall
   std::string fate;             ///< "alive", "fell_in_hole", "rolled_over", "stall_timeout"
   double distance_m = 0.0;
-  double wall_s = 0.0;     ///< the mission's own wall-clock time
+  double wall_s = 0.0;      ///< the mission's own wall-clock time
   double duration_s = 0.0;  ///< the mission's requested duration (s)
   std::string world;        ///< as the mission recorded it
   std::string rules;        ///< as the mission recorded it
@@ -58,8 +58,8 @@ struct RunRecord {
 struct FailedRun {
   std::string system;
   std::uint64_t seed = 0;
-  int exit_code = -1;      ///< the child's exit status, -1 when it died by a signal
-  int signal = 0;          ///< the signal that killed it, 0 when it exited
+  int exit_code = -1;       ///< the child's exit status, -1 when it died by a signal
+  int signal = 0;           ///< the signal that killed it, 0 when it exited
   std::string stderr_tail;  ///< the last lines of its stderr
 };
 

@@ -26,7 +26,8 @@ class CampaignTest : public ::testing::Test {
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "world");
-    for (const char* name : {"context.pl", "free.pl", "fail.pl", "segv.pl", "slow.pl", "nosummary.pl"}) {
+    for (const char* name :
+         {"context.pl", "free.pl", "fail.pl", "segv.pl", "slow.pl", "nosummary.pl"}) {
       std::ofstream(dir_ / name) << "% test\n";
     }
   }
@@ -191,7 +192,8 @@ TEST_F(CampaignTest, StopKillsRunningChildrenAndLeavesTheirRunsUnfinished) {
   EXPECT_TRUE(r.data.failed.empty());
   EXPECT_TRUE(r.data.context_free.empty());
   for (std::uint64_t seed : {1, 2, 3}) {
-    EXPECT_FALSE(runFinished(dir_ / "out" / "runs" / "context_free" / ("seed-" + std::to_string(seed))));
+    EXPECT_FALSE(
+        runFinished(dir_ / "out" / "runs" / "context_free" / ("seed-" + std::to_string(seed))));
   }
 }
 

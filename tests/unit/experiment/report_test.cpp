@@ -135,8 +135,9 @@ TEST(Csv, OneRowPerRunWithEmptyCellsForAbsentCheckpoints) {
 TEST(Report, Table5MarksStalledRunsFromTheirStallOnAndPrintsThePaperBeside) {
   const ExperimentData d = paperData();
   const std::string md = reportMarkdown(d, summaryJson(d, {.monte_carlo_samples = 0}), {"fig.png"});
-  // C3 stalled by 10 min: marked at 10 and 15 min and on the final value, not at 5 min.
-  EXPECT_NE(md.find("| 3 | 6918.80 | 7589.00 (stalled) | 7589.00 (stalled) | 7589.00 (stalled) | 2 |"),
+  // C3 stalled by 10 min: marked at 10 and 15 min, not at 5 min. No "final" column: the
+  // missions ended at the last checkpoint.
+  EXPECT_NE(md.find("| 3 | 6918.80 | 7589.00 (stalled) | 7589.00 (stalled) | 2 |"),
             std::string::npos)
       << md;
   // NC1 stalled only by 15 min.
@@ -147,8 +148,9 @@ TEST(Report, Table5MarksStalledRunsFromTheirStallOnAndPrintsThePaperBeside) {
   EXPECT_NE(md.find("Grubbs G | 1.6288 | 1.8126 |"), std::string::npos) << md;
   EXPECT_NE(md.find("![fig.png](fig.png)"), std::string::npos);
   EXPECT_EQ(md.find("Checkpoints not reached"), std::string::npos);
-  // The legend once; C3 3 cells; NC1 and NC3 2 cells each; the 7 NC runs stalled by 10 min 3 each.
-  EXPECT_EQ(count(md, "(stalled)"), 1u + 3u + 2u + 2u + 7u * 3u);
+  // The legend once; C3 2 cells; NC1 and NC3 1 cell each; the 7 NC runs stalled by 10 min 2 each.
+  EXPECT_EQ(count(md, "(stalled)"), 1u + 2u + 1u + 1u + 7u * 2u);
+  EXPECT_EQ(md.find("C final"), std::string::npos);
 }
 
 TEST(Report, ShortMissionsSayWhichCheckpointsAreAbsent) {
@@ -169,7 +171,7 @@ TEST(Report, ShortMissionsSayWhichCheckpointsAreAbsent) {
             std::string::npos)
       << md;
   EXPECT_EQ(md.find("C 10 min |"), std::string::npos);
-  EXPECT_NE(md.find("C 5 min |"), std::string::npos);
+  EXPECT_NE(md.find("| C 5 min | C final | C victims |"), std::string::npos);
 
   for (auto* runs : {&d.context, &d.context_free}) {
     for (RunRecord& r : *runs) r.explored_m2.clear();
@@ -206,7 +208,8 @@ TEST(ReadRunSummary, ReadsTheMissionKeysAndNamesTheFileOnErrors) {
     readRunSummary(bad);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.json: missing key \"explored_m2\""), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("bad.json: missing key \"explored_m2\""),
+              std::string::npos)
         << e.what();
   }
   std::ofstream(d / "half.json") << R"({"seed": 4, "dur)";
@@ -221,8 +224,8 @@ TEST(WriteOutputs, WritesEveryFileAndTheMapCompositeWhenMapsExist) {
   for (int k = 0; k < 10; ++k) {
     for (auto* runs : {&data.context, &data.context_free}) {
       RunRecord& r = (*runs)[k];
-      r.explored_timeline = {{0, 0}, {300, r.explored_m2[300]}, {600, r.explored_m2[600]},
-                             {900, r.explored_m2[900]}};
+      r.explored_timeline = {
+          {0, 0}, {300, r.explored_m2[300]}, {600, r.explored_m2[600]}, {900, r.explored_m2[900]}};
     }
   }
   // A picture to stand for each first run's map.png.
@@ -242,7 +245,8 @@ TEST(WriteOutputs, WritesEveryFileAndTheMapCompositeWhenMapsExist) {
   }
   const json j = json::parse(slurp(d / "out" / "summary.json"));
   EXPECT_EQ(j["systems"]["context"]["runs"].size(), 10u);
-  EXPECT_NE(slurp(d / "out" / "report.md").find("![fig_maps.png](fig_maps.png)"), std::string::npos);
+  EXPECT_NE(slurp(d / "out" / "report.md").find("![fig_maps.png](fig_maps.png)"),
+            std::string::npos);
   fs::remove_all(d);
 }
 
