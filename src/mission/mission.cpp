@@ -1,7 +1,9 @@
 #include <ctxsar/context/reasoner.hpp>
 #include <ctxsar/context/snapshot_json.hpp>
 #include <ctxsar/core/error.hpp>
+#include <ctxsar/mission/map_picture.hpp>
 #include <ctxsar/mission/mission.hpp>
+#include <ctxsar/mission/parameter_timeline.hpp>
 #include <ctxsar/mission/snapshot_builder.hpp>
 #include <ctxsar/mission/victim_manager.hpp>
 #include <ctxsar/robot/ompl_planner.hpp>
@@ -12,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -39,6 +42,8 @@ constexpr double kUnstickS = 2.0;
 constexpr double kBlacklistRetryS = 30.0;
 /// The coarse planner's iteration budget in a mission (see Impl::load).
 constexpr std::uint64_t kCoarsePlanIterations = 30000;
+/// The trajectories in map.png keep a point every this many metres of motion.
+constexpr double kTrajectoryStepM = 0.2;
 /// A comm point this close counts as reached (m).
 constexpr double kCommReachedM = 1.0;
 
@@ -193,6 +198,8 @@ std::string MissionSummary::toJson() const {
   j["failed_cycles"] = failed_cycles;
   j["parameter_changes"] = parameter_changes;
   j["wall_s"] = wall_s;
+  j["pictures_s"] = pictures_s;
+  j["warnings"] = warnings;
   const MissionProfile& p = profile;
   j["profile"] = {{"sim_s", p.sim_s},
                   {"scan_match_s", p.scan_match_s},
@@ -234,6 +241,12 @@ struct Mission::Impl {
   std::function<void(const CycleRecord&)> on_cycle;
   bool ran = false;
   MissionProfile prof;
+  std::vector<MapPoint> trajectory, true_trajectory, stall_points;  ///< for map.png
+
+  /// Adds the poses of this step to the trajectories and the onset of a new stall.
+  void track();
+  /// map.png and timeline.png in out_dir; a failure becomes a warning (the data is written).
+  void drawPictures(const MissionSummary& sum, std::vector<std::string>& warnings) const;
 
   context::Decisions in_force;  ///< the decisions the modules run with
   bool go_to_comm = false;
@@ -511,6 +524,61 @@ context::SnapshotPtr Mission::Impl::snapshot(double t_s) {
   return builder->build(in);
 }
 
+void Mission::Impl::track() {
+  auto add = [](std::vector<MapPoint>& line, double x, double y) {
+    if (line.empty() || std::hypot(line.back().x_m - x, line.back().y_m - y) >= kTrajectoryStepM)
+      line.push_back({x, y});
+  };
+  add(trajectory, pose.x_m, pose.y_m);
+  const auto truth = sim->truePose();
+  add(true_trajectory, truth.x_m, truth.y_m);
+  if (stall_points.size() < sim->stalls().size()) stall_points.push_back({truth.x_m, truth.y_m});
+}
+
+void Mission::Impl::drawPictures(const MissionSummary& sum,
+                                 std::vector<std::string>& warnings) const {
+  try {
+    MapPicture pic;
+    pic.robot_map = &mapper->grid();
+    pic.apriori = apriori.get();
+    pic.true_walls = &world->walls();
+    pic.trajectory = trajectory;
+    pic.true_trajectory = true_trajectory;
+    for (const auto& f : explorer->result().frontiers)
+      if (!f.blacklisted) pic.frontier_goals.push_back({f.goal_x_m, f.goal_y_m});
+    const auto& photographed = victims.photographedIds();
+    for (const auto& v : world->victims())
+      (photographed.count(v.id) ? pic.victims_found : pic.victims_missed).push_back({v.x_m, v.y_m});
+    for (const auto& d : victims.detections()) pic.detections.push_back({d.pos.x_m, d.pos.y_m});
+    pic.stalls = stall_points;
+    const auto truth = sim->truePose();
+    pic.end = {truth.x_m, truth.y_m};
+    pic.ended_fatally = !sim->alive();
+    double range = 0.0;
+    for (const auto& c : world->commStations()) range = std::max(range, c.range_m);
+    pic.comm_range_m = range;
+    char title[256];
+    std::snprintf(title, sizeof title, "%s, seed %llu: %.0f m2 explored, %zu victims, %s at %.0f s",
+                  opt.rules_file.filename().string().c_str(),
+                  static_cast<unsigned long long>(opt.seed), sum.explored_final_m2,
+                  sum.victims_photographed, sum.fate.c_str(), sum.end_time_s);
+    pic.title = title;
+    writeMapPicture(pic, opt.out_dir / "map.png");
+  } catch (const std::exception& e) {
+    warnings.push_back(std::string("map.png: ") + e.what());
+  }
+  try {
+    TimelineMarks marks;
+    for (const auto& st : sim->stalls()) marks.stall_onsets_s.push_back(st.start_s);
+    marks.end_time_s = sum.end_time_s;
+    marks.title = "parameters over time: " + opt.rules_file.filename().string() + ", seed " +
+                  std::to_string(opt.seed);
+    writeParameterTimeline(opt.out_dir / "decisions.jsonl", opt.out_dir / "timeline.png", marks);
+  } catch (const std::exception& e) {
+    warnings.push_back(std::string("timeline.png: ") + e.what());
+  }
+}
+
 Mission::Mission(const context::PrologRuntime& runtime, MissionOptions options)
     : impl_(std::make_unique<Impl>(runtime, std::move(options))) {
   impl_->load();
@@ -572,6 +640,7 @@ MissionSummary Mission::run() {
         t = static_cast<double>(k) / std::round(1.0 / dt);
       (void)out.time_s;
       m.perceive(out);
+      m.track();
       for (int c : kCheckpoints)
         if (k == std::lround(c / dt)) sum.explored_m2[c] = m.mapper->knownAreaM2();
       if (m.sim->inComm()) reported.insert(m.victims.photographedIds().begin(),
@@ -633,6 +702,11 @@ MissionSummary Mission::run() {
   sum.profile.plans = m.nav->stats().plans;
   sum.profile.plans_failed = m.nav->stats().plans_failed;
   sum.profile.plan_iterations = m.nav->stats().iterations;
+  if (!m.opt.out_dir.empty()) {
+    changes.close();  // complete before the timeline reads it
+    ScopedTimer timer(sum.pictures_s);
+    m.drawPictures(sum, sum.warnings);
+  }
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (!m.opt.out_dir.empty()) {
     std::ofstream s(m.opt.out_dir / "summary.json", std::ios::trunc);

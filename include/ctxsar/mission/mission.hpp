@@ -101,6 +101,9 @@ struct MissionSummary {
   std::size_t failed_cycles = 0;
   std::size_t parameter_changes = 0;  ///< lines of type "change" in decisions.jsonl
   double wall_s = 0.0;                ///< wall-clock time of run() (reported, never used)
+  double pictures_s = 0.0;            ///< of which drawing map.png and timeline.png
+  /// Outputs that could not be written (a picture); the data files are written regardless.
+  std::vector<std::string> warnings;
   MissionProfile profile;
   /// One JSON object (the shape of summary.json).
   std::string toJson() const;
@@ -120,8 +123,8 @@ class Mission {
   /// Called after every context cycle, on run()'s thread.
   void onCycle(std::function<void(const CycleRecord&)> callback);
 
-  /// Runs the mission to its end and writes snapshots.jsonl, decisions.jsonl and summary.json
-  /// to out_dir (each line flushed as written). Call once. Throws ctxsar::InputError when out_dir cannot be
+  /// Runs the mission to its end and writes snapshots.jsonl, decisions.jsonl (each line
+  /// flushed as written), map.png, timeline.png and, last, summary.json to out_dir. Call once. Throws ctxsar::InputError when out_dir cannot be
   /// written.
   MissionSummary run();
 

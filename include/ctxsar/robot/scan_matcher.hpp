@@ -31,8 +31,11 @@ struct ScanMatcherOptions {
   double normal_neighbour_max_m = 0.3;  ///< beam neighbours farther apart give no line
   /// A match runs only once odometry moved this far, or turned match_rotation_rad, since the
   /// last match (or attempt): odometry drifts only with motion, and at 10 Hz consecutive scans
-  /// of a slow robot overlap almost entirely. 0 matches every scan.
-  double match_translation_m = 0.2;
+  /// of a slow robot overlap almost entirely. 0 matches every scan. Keep it below the stall
+  /// monitor's progress distance (StallMonitorOptions::progress_distance_m, 0.1 m): between
+  /// matches the pose follows odometry, and a stalled robot's spinning wheels would otherwise
+  /// look like progress.
+  double match_translation_m = 0.08;
   double match_rotation_rad = 0.08;
 };
 

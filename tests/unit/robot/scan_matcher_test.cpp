@@ -132,7 +132,7 @@ TEST(ScanMatcher, KeepsDriftBoundedAlongAPath) {
 }
 
 TEST(ScanMatcher, SkipsScansUntilOdometryMovedThenMatchesAgain) {
-  ScanMatcher m;  // defaults: match after 0.2 m or 0.08 rad of odometry
+  ScanMatcher m;  // defaults: match after 0.08 m or 0.08 rad of odometry
   const Pose2D p0{4.0, 3.0, 0.2};
   m.update(castScan(room(), p0), p0);
   const Pose2D truth1{4.3, 3.1, 0.25};
@@ -142,14 +142,15 @@ TEST(ScanMatcher, SkipsScansUntilOdometryMovedThenMatchesAgain) {
   // 5 cm of odometry later: skipped, the correction found at r1 carries the prediction.
   const Pose2D truth2 = compose(truth1, Pose2D{0.05, 0.0, 0.0});
   const Pose2D odom2 = compose(odom1, Pose2D{0.05, 0.0, 0.0});
+  static_assert(0.05 < 0.08);
   const ScanMatchResult r2 = m.update(castScan(room(), truth2), odom2);
   EXPECT_EQ(r2.status, ScanMatchStatus::Skipped);
   EXPECT_FALSE(r2.accepted);
   EXPECT_NEAR(r2.pose.x_m, truth2.x_m, 0.02);
   EXPECT_NEAR(r2.pose.y_m, truth2.y_m, 0.02);
-  // 0.25 m from the last match: matched again.
-  const Pose2D odom3 = compose(odom1, Pose2D{0.25, 0.0, 0.0});
-  const Pose2D truth3 = compose(truth1, Pose2D{0.25, 0.0, 0.0});
+  // 0.1 m from the last match: matched again.
+  const Pose2D odom3 = compose(odom1, Pose2D{0.1, 0.0, 0.0});
+  const Pose2D truth3 = compose(truth1, Pose2D{0.1, 0.0, 0.0});
   const ScanMatchResult r3 = m.update(castScan(room(), truth3), odom3);
   EXPECT_TRUE(r3.accepted);
   EXPECT_NEAR(r3.pose.x_m, truth3.x_m, 0.01);
