@@ -90,6 +90,7 @@ TEST_F(MissionTest, SameSeedSameSummaryAndSameSnapshotBytes) {
   auto untimed = [](const std::string& text) {
     auto j = nlohmann::json::parse(text);
     j.erase("wall_s");
+    j.erase("pictures_s");
     for (auto it = j["profile"].begin(); it != j["profile"].end();)
       it = it.key().ends_with("_s") ? j["profile"].erase(it) : std::next(it);
     return j;
