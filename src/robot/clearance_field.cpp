@@ -64,6 +64,9 @@ ClearanceField::ClearanceField(const world::OccupancyGrid& map,
     throw LogicError("ClearanceFieldOptions.occupied_threshold must be in [1, 100], got " +
                      std::to_string(options.occupied_threshold));
 
+  inv_resolution_ = 1.0 / g.resolution_m;
+  width_ = g.width;
+  height_ = g.height;
   const int w = g.width, h = g.height;
   std::vector<double> sq(n);
   bool any_obstacle = false;

@@ -57,7 +57,7 @@ namespace {
 /// error of both cells plus half a step). See docs/navigation.md, "Why paths never cross walls".
 constexpr double kCrossingBoundCells = 1.41421356237 - 0.5;
 constexpr double kClearanceFloorM = 0.01;  // avoids 1/0 in the clearance cost
-constexpr int kMaxCostSamples = 12;
+constexpr int kMaxCostSamples = 6;
 /// The fine setup's goal is a disc of this radius (the path's last vertex is then moved onto the
 /// exact goal); its goal-biased samples fall inside the disc's inner half.
 constexpr double kGoalToleranceM = 0.02;
@@ -205,8 +205,14 @@ using Box = OmplPlanner::Box;
 /// only the box grown by it (m): more than any requirement (robot radius + inflation).
 constexpr double kFieldPadM = 2.0;
 
+/// The retry's margin (m): a detour of up to this much around start and goal. Wider than any
+/// room or block of the shipped worlds; never the whole of a large arena, whose field (10^6
+/// cells, each asked whether it is critical) cost more than the rest of the plan.
+constexpr double kRetryMarginM = 40.0;
+
 /// The search boxes of a request, in the order they are tried: the bounding box of start and
-/// goal grown by `margin_m` (clipped to the grid), then the whole grid if that is larger.
+/// goal grown by `margin_m`, then grown by max(kRetryMarginM, 3 margin_m) (each clipped to the
+/// grid; the retry only when it is larger). margin_m <= 0: the whole grid.
 std::vector<Box> searchBoxes(const world::GridGeometry& g, const PlanRequest& request,
                              double margin_m) {
   const double res = g.resolution_m;
@@ -215,13 +221,14 @@ std::vector<Box> searchBoxes(const world::GridGeometry& g, const PlanRequest& re
   if (!(margin_m > 0.0)) return {whole};
   const double sx = request.start.x_m, sy = request.start.y_m;
   const double gx = request.goal.x_m, gy = request.goal.y_m;
-  const Box local{std::max(whole.x0, std::min(sx, gx) - margin_m),
-                  std::max(whole.y0, std::min(sy, gy) - margin_m),
-                  std::min(whole.x1, std::max(sx, gx) + margin_m),
-                  std::min(whole.y1, std::max(sy, gy) + margin_m)};
-  if (local.x0 > whole.x0 || local.y0 > whole.y0 || local.x1 < whole.x1 || local.y1 < whole.y1)
-    return {local, whole};
-  return {whole};
+  auto grown = [&](double m) {
+    return Box{std::max(whole.x0, std::min(sx, gx) - m), std::max(whole.y0, std::min(sy, gy) - m),
+               std::min(whole.x1, std::max(sx, gx) + m), std::min(whole.y1, std::max(sy, gy) + m)};
+  };
+  const Box local = grown(margin_m), wide = grown(std::max(kRetryMarginM, 3.0 * margin_m));
+  if (local.x0 > wide.x0 || local.y0 > wide.y0 || local.x1 < wide.x1 || local.y1 < wide.y1)
+    return {local, wide};
+  return {local};
 }
 
 /// The cells of `map` that cover `box` grown by `pad_m`, clipped to the grid, as a grid of its
@@ -330,8 +337,9 @@ OmplPlannerOptions OmplPlannerOptions::fine() {
   o.setup = OmplSetup::Fine;
   o.inflation_m = 0.05;
   o.check_step_cells = 0.25;
-  o.max_iterations = 3000;
+  o.max_iterations = 2000;
   o.range_m = 1.5;
+  o.planning_margin_m = 6.0;
   o.goal_bias = 0.05;
   o.clearance_weight_m = 0.3;
   o.waypoint_spacing_m = 0.5;
@@ -484,7 +492,7 @@ PlanResult OmplPlanner::planInBox(const ClearanceField& field, const PlanRequest
   ob::OptimizationObjectivePtr objective;
   if (fine) {
     objective =
-        std::make_shared<LengthClearanceObjective>(si, field, options_.clearance_weight_m, res);
+        std::make_shared<LengthClearanceObjective>(si, field, options_.clearance_weight_m, 2.0 * res);
     pdef->setOptimizationObjective(objective);
   }
 

@@ -50,14 +50,17 @@ class ClearanceField {
 
  private:
   /// Row-major cell index, or -1 off the grid (NaN included: every comparison with NaN fails).
+  /// Multiplies by the inverse resolution (this is the planners' innermost call).
   long indexAt(double x_m, double y_m) const {
-    const double fx = std::floor((x_m - geometry_.origin_x_m) / geometry_.resolution_m);
-    const double fy = std::floor((y_m - geometry_.origin_y_m) / geometry_.resolution_m);
-    if (!(fx >= 0.0 && fy >= 0.0 && fx < geometry_.width && fy < geometry_.height)) return -1;
+    const double fx = (x_m - geometry_.origin_x_m) * inv_resolution_;
+    const double fy = (y_m - geometry_.origin_y_m) * inv_resolution_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_)) return -1;
     return static_cast<long>(fy) * geometry_.width + static_cast<long>(fx);
   }
 
   world::GridGeometry geometry_;
+  double inv_resolution_ = 1.0;
+  double width_ = 0.0, height_ = 0.0;  ///< the geometry's, as doubles
   std::vector<float> clearance_m_;  ///< per cell; +inf when there is no obstacle at all
 };
 

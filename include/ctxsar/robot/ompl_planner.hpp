@@ -48,7 +48,8 @@ struct OmplPlannerOptions {
   /// 1 cm), so a metre at 0.3 m from a wall costs (1 + w/0.3) while open space costs ~1.
   double clearance_weight_m = 0.3;
   /// Sampling is restricted to the bounding box of start and goal grown by this margin (clipped
-  /// to the grid); when that fails, one more attempt samples the whole grid. <= 0: whole grid.
+  /// to the grid); when that fails, one more attempt samples the box grown by
+  /// max(40 m, 3 × this) instead. <= 0: the whole grid.
   double planning_margin_m = 15.0;
   /// Consecutive waypoints of the returned path are at most this far apart.
   double waypoint_spacing_m = 1.0;
@@ -57,7 +58,7 @@ struct OmplPlannerOptions {
 
   /// RRTConnect, 0.30 m inflation, checks every cell, 200 000 iterations, 4 m range.
   static OmplPlannerOptions coarse();
-  /// RRT*, 0.05 m inflation, checks every quarter cell, 3 000 iterations, 1.5 m range,
+  /// RRT*, 0.05 m inflation, checks every quarter cell, 2 000 iterations, 1.5 m range, 6 m box,
   /// 0.5 m waypoints.
   static OmplPlannerOptions fine();
 
