@@ -78,7 +78,8 @@ void registerRunCommand(CLI::App& app, Runner& run) {
   r->add_option("--duration", args->duration_s, "simulated seconds (default 900)");
   r->add_option("--seed", args->seed, "mission seed (default 1)");
   r->add_option("--realtime", args->realtime,
-                "0: as fast as possible, deterministic (only 0 is implemented)");
+                "0: as fast as possible (default); X: paced at X simulated seconds per wall "
+                "second. The mission is the same either way (deterministic)");
   r->add_option("--out", args->out, "output folder (default out/run-<seed>)");
   r->callback([&run, args] { run = [args] { return runMission(*args); }; });
 }

@@ -19,6 +19,7 @@
 #include <fstream>
 #include <limits>
 #include <set>
+#include <thread>
 #include <utility>
 
 namespace ctxsar::mission {
@@ -162,10 +163,8 @@ void MissionOptions::validate() const {
   if (!(s_step_s >= 0.01 && s_step_s <= 0.2)) bad("the S step must be in [0.01, 0.2] s");
   if (!(context_period_s >= s_step_s) || !std::isfinite(context_period_s))
     bad("the context period must be at least one S step");
-  if (!(realtime >= 0.0) || !std::isfinite(realtime)) bad("--realtime must be >= 0");
-  if (realtime != 0.0)
-    bad("--realtime " + std::to_string(realtime) +
-        ": only --realtime 0 (simulated time, deterministic) is implemented");
+  if (!(realtime >= 0.0) || !std::isfinite(realtime))
+    bad("--realtime must be >= 0 (0: as fast as possible; X: X simulated seconds per second)");
 }
 
 std::string MissionSummary::toJson() const {
@@ -641,6 +640,10 @@ MissionSummary Mission::run() {
       (void)out.time_s;
       m.perceive(out);
       m.track();
+      if (m.opt.realtime > 0.0)  // pacing only: nothing the mission computes depends on it
+        std::this_thread::sleep_until(
+            wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(t / m.opt.realtime)));
       for (int c : kCheckpoints)
         if (k == std::lround(c / dt)) sum.explored_m2[c] = m.mapper->knownAreaM2();
       if (m.sim->inComm()) reported.insert(m.victims.photographedIds().begin(),

@@ -29,9 +29,10 @@ struct MissionOptions {
   std::uint64_t seed = 1;            ///< seeds the simulator and the navigator
   double s_step_s = 0.1;             ///< the S loop's period (the simulator's dt)
   double context_period_s = 1.0;     ///< the context loop's period, simulated seconds
-  /// 0: as fast as possible, the context loop stepped in simulated time (deterministic). This is
-  /// the only mode: validate() refuses any other value with ctxsar::InputError, since the
-  /// threaded real-time context loop (issue 5) does not exist.
+  /// 0: as fast as possible. X > 0: paced at X simulated seconds per wall second (the loop
+  /// sleeps after each S step until the wall clock catches up). Either way the context loop is
+  /// stepped in simulated time on run()'s thread, so the mission is the same (deterministic);
+  /// a loop that cannot keep the pace just runs late. validate() refuses X < 0.
   double realtime = 0.0;
   std::filesystem::path out_dir;  ///< empty: nothing is written
   /// Throws ctxsar::InputError naming the first bad field.

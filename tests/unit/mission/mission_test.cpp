@@ -203,6 +203,21 @@ TEST_F(MissionTest, CheckpointsOfExploredArea) {
   EXPECT_GT(s.explored_m2.at(300), 100.0);
 }
 
+TEST_F(MissionTest, RealtimePacesTheLoopWithoutChangingWhatHappens) {
+  // --realtime X: X simulated seconds per wall second. The pacing only sleeps, so the mission
+  // is the one --realtime 0 gives; it cannot finish before duration / X of wall time.
+  auto fast = options("");
+  fast.duration_s = 3.0;
+  auto paced = fast;
+  paced.realtime = 6.0;
+  const auto a = mission::Mission(*runtime_, fast).run();
+  const auto b = mission::Mission(*runtime_, paced).run();
+  EXPECT_EQ(a.distance_m, b.distance_m);
+  EXPECT_EQ(a.explored_final_m2, b.explored_final_m2);
+  EXPECT_EQ(a.cycles, b.cycles);
+  EXPECT_GE(b.wall_s, 3.0 / 6.0);
+}
+
 TEST_F(MissionTest, BadInputIsAnInputError) {
   const fs::path broken = root_ / "broken.pl";
   std::ofstream(broken) << "if robotStalled\nthen max_speed = warpSpeed.\n";
@@ -216,7 +231,7 @@ TEST_F(MissionTest, BadInputIsAnInputError) {
   o.world_dir = root_ / "no-such-world";
   EXPECT_THROW(mission::Mission(*runtime_, o), InputError);
   o = options("");
-  o.realtime = 1.0;
+  o.realtime = -1.0;
   EXPECT_THROW(mission::Mission(*runtime_, o), InputError);
   o = options("");
   o.duration_s = -5;
