@@ -45,6 +45,12 @@ constexpr double kBlacklistRetryS = 30.0;
 constexpr std::uint64_t kCoarsePlanIterations = 30000;
 /// The trajectories in map.png keep a point every this many metres of motion.
 constexpr double kTrajectoryStepM = 0.2;
+/// A frontier goal whose straight-line distance has not shrunk by kProgressM in this long is
+/// given up and blacklisted, as explore_lite's progress_timeout does: a frontier seen through a
+/// slit the robot cannot pass keeps the planner looping through the unknown otherwise
+/// (measured: 400 m driven up and down one corridor, seed 3).
+constexpr double kProgressTimeoutS = 30.0;
+constexpr double kProgressM = 0.5;
 /// A comm point this close counts as reached (m).
 constexpr double kCommReachedM = 1.0;
 
@@ -213,7 +219,8 @@ std::string MissionSummary::toJson() const {
                   {"plans", p.plans},
                   {"plans_failed", p.plans_failed},
                   {"plan_iterations", p.plan_iterations},
-                  {"frontier_updates", p.frontier_updates}};
+                  {"frontier_updates", p.frontier_updates},
+                  {"frontiers_timed_out", p.frontiers_timed_out}};
   return j.dump(2);
 }
 
@@ -253,6 +260,8 @@ struct Mission::Impl {
   GoalKind goal_kind = GoalKind::None;
   std::optional<robot::Waypoint> goal;
   robot::FrontierId goal_frontier = 0;
+  double goal_best_distance_m = 0.0;  ///< closest the robot came to the frontier goal
+  double goal_progress_s = 0.0;       ///< when it last came kProgressM closer
   bool explore_now = true;
   double unstick_until_s = -1.0;
   bool nav_fresh = false;  ///< nav->lastOutput() is from the previous step
@@ -263,7 +272,7 @@ struct Mission::Impl {
   ModuleParams readBack() const;
   void perceive(const sim::StepOutput& out);
   robot::VelocityCommand control(double t_s, bool explore_tick);
-  void setGoal(GoalKind kind, const robot::Waypoint& w);
+  void setGoal(GoalKind kind, const robot::Waypoint& w, double t_s);
   context::SnapshotPtr snapshot(double t_s);
   robot::Waypoint toEstimate(double x, double y) const {
     const robot::Pose2D in_robot = robot::compose(robot::inverse(sim->truePose()), {x, y, 0.0});
@@ -392,10 +401,12 @@ void Mission::Impl::perceive(const sim::StepOutput& out) {
   }
 }
 
-void Mission::Impl::setGoal(GoalKind kind, const robot::Waypoint& w) {
+void Mission::Impl::setGoal(GoalKind kind, const robot::Waypoint& w, double t_s) {
   if (goal_kind == kind && goal && std::hypot(goal->x_m - w.x_m, goal->y_m - w.y_m) < 1e-9) return;
   goal_kind = kind;
   goal = w;
+  goal_best_distance_m = std::hypot(w.x_m - pose.x_m, w.y_m - pose.y_m);
+  goal_progress_s = t_s;
   nav->setGoal(w);
 }
 
@@ -421,14 +432,14 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
     });
     comm = true;
     if (std::hypot(best->x_m - pose.x_m, best->y_m - pose.y_m) > kCommReachedM) {
-      setGoal(GoalKind::Comm, {best->x_m, best->y_m});
+      setGoal(GoalKind::Comm, {best->x_m, best->y_m}, t_s);
     } else if (goal_kind == GoalKind::Comm) {
       nav->cancel();
       goal.reset();
     }
   }
   if (!comm && vm_goal) {
-    setGoal(GoalKind::Victim, *vm_goal);
+    setGoal(GoalKind::Victim, *vm_goal, t_s);
   } else if (!comm) {
     if (goal_kind != GoalKind::Frontier) {  // back from a victim or the comm point
       if (goal_kind != GoalKind::None) nav->cancel();
@@ -446,6 +457,20 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
       goal_kind = GoalKind::None;
       goal.reset();
       // the next choice waits for the next explore tick: a failed plan can cost 0.5 s of CPU
+    }
+    if (goal_kind == GoalKind::Frontier && goal) {
+      const double d = std::hypot(goal->x_m - pose.x_m, goal->y_m - pose.y_m);
+      if (d < goal_best_distance_m - kProgressM) {
+        goal_best_distance_m = d;
+        goal_progress_s = t_s;
+      } else if (t_s - goal_progress_s > kProgressTimeoutS) {
+        ++prof.frontiers_timed_out;
+        explorer->blacklist(goal_frontier);
+        nav->cancel();
+        goal_kind = GoalKind::None;
+        goal.reset();
+        explore_now = true;
+      }
     }
     if (goal_kind == GoalKind::Frontier && reached) {
       // Reached and still a frontier (e.g. behind the robot, in the laser's blind sector):
@@ -470,7 +495,7 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
       if (!keep && explorer->params().expl_enabled && r.goal) {
         const robot::Frontier& f = r.frontiers[*r.goal];
         goal_frontier = f.id;
-        setGoal(GoalKind::Frontier, {f.goal_x_m, f.goal_y_m});
+        setGoal(GoalKind::Frontier, {f.goal_x_m, f.goal_y_m}, t_s);
       } else if (!keep && explorer->params().expl_enabled && !r.frontiers.empty() &&
                  t_s - blacklist_cleared_s >= kBlacklistRetryS) {
         // Every frontier left failed once: the map has changed since, try them again.

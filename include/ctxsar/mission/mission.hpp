@@ -68,6 +68,7 @@ struct MissionProfile {
   std::size_t plans_failed = 0;
   std::uint64_t plan_iterations = 0;
   std::size_t frontier_updates = 0;
+  std::size_t frontiers_timed_out = 0;  ///< frontier goals given up for lack of progress
 };
 
 /// The outcome of run().
