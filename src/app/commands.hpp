@@ -15,6 +15,7 @@ void registerRulesCommands(CLI::App& app, Runner& run);
 void registerStatsCommand(CLI::App& app, Runner& run);
 void registerRunCommand(CLI::App& app, Runner& run);
 void registerExperimentCommand(CLI::App& app, Runner& run);
+void registerReplayCommand(CLI::App& app, Runner& run);
 
 /// Exit codes shared by every command (DESIGN §5).
 inline constexpr int kExitOk = 0;

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   ctxsar::app::registerStatsCommand(app, run);
   ctxsar::app::registerRunCommand(app, run);
   ctxsar::app::registerExperimentCommand(app, run);
+  ctxsar::app::registerReplayCommand(app, run);
 
   try {
     app.parse(argc, argv);

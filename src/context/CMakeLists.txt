@@ -8,6 +8,7 @@ ctxsar_library(context
     prolog/foreign.cpp
     prolog/prolog_runtime.cpp
     prolog/reasoner.cpp
+    replay.cpp
   PUBLIC_LINKS ctxsar::world ctxsar::core
   PRIVATE_LINKS swipl::libswipl nlohmann_json::nlohmann_json)
 target_compile_definitions(ctxsar_context PRIVATE
