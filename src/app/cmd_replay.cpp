@@ -38,7 +38,7 @@ std::string timeText(double t) {
 
 // The rule as the text output shows it: the file's name and line ("context.pl:108").
 std::string shortRule(const std::string& rule) {
-  if (rule.empty()) return "no decision";
+  if (rule.empty()) return "not decided for this frontier";
   if (rule == "default") return rule;
   return std::filesystem::path(rule).filename().string();
 }
@@ -56,10 +56,10 @@ nlohmann::ordered_json toJson(const context::ReplayReport& report, const std::op
     j["time"] = d.time_s;
     j["param"] = d.param;
     j["frontier"] = d.frontier_id ? J(*d.frontier_id) : J(nullptr);
-    j["recorded"] = d.recorded ? J(*d.recorded) : J(nullptr);
-    j["replayed"] = d.replayed ? J(*d.replayed) : J(nullptr);
-    j["recorded_rule"] = d.recorded ? J(d.recorded_rule) : J(nullptr);
-    j["replayed_rule"] = d.replayed ? J(d.replayed_rule) : J(nullptr);
+    j["recorded"] = d.recorded;
+    j["replayed"] = d.replayed;
+    j["recorded_rule"] = d.recorded_rule.empty() ? J(nullptr) : J(d.recorded_rule);
+    j["replayed_rule"] = d.replayed_rule.empty() ? J(nullptr) : J(d.replayed_rule);
     j["line"] = d.line;
     out["differences"].push_back(j);
   }
@@ -107,8 +107,8 @@ int runReplay(const ReplayArgs& args) {
   } else {
     for (const auto& d : report.differences)
       std::cout << "t=" << timeText(d.time_s) << " " << paramText(d) << ": recorded "
-                << d.recorded.value_or("nothing") << " (" << shortRule(d.recorded_rule) << "), replayed "
-                << d.replayed.value_or("nothing") << " (" << shortRule(d.replayed_rule) << ")\n";
+                << d.recorded << " (" << shortRule(d.recorded_rule) << "), replayed "
+                << d.replayed << " (" << shortRule(d.replayed_rule) << ")\n";
     std::cout << (error_line > 0 ? "incomplete: " : "") << "replayed " << report.cycles << " cycle"
               << (report.cycles == 1 ? "" : "s") << " of " << log.string() << " with " << args.rules << ": "
               << report.compared << " decisions compared, " << report.differences.size() << " differ";

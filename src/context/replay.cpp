@@ -210,27 +210,27 @@ void Replayer::replayLine(std::string_view text, const std::string& source, int 
   }
   const Decisions& ds = result.decisions;
 
-  auto add = [&](const std::string& param, std::optional<int> frontier, const Recorded* rec, const Decision* d) {
+  auto add = [&](const ParamSpec& spec, std::optional<int> frontier, const Recorded* rec, const Decision* d) {
     ++report_.compared;
-    std::optional<std::string> replayed;
-    if (d) replayed = ds.value(*d).symbol;
-    std::optional<std::string> rec_value;
-    if (rec) rec_value = rec->value;
-    if (rec_value == replayed) return;
+    // No decision for a frontier: the explorer takes the default.
+    const std::string& dflt = spec.domain.at(static_cast<std::size_t>(spec.default_index)).symbol;
+    const std::string& recorded_value = rec ? rec->value : dflt;
+    const std::string& replayed_value = d ? ds.value(*d).symbol : dflt;
+    if (recorded_value == replayed_value) return;
     ReplayDifference diff;
     diff.time_s = snapshot.time_s;
     diff.line = line_no;
-    diff.param = param;
+    diff.param = spec.name;
     diff.frontier_id = frontier;
-    diff.recorded = std::move(rec_value);
-    diff.replayed = std::move(replayed);
+    diff.recorded = recorded_value;
+    diff.replayed = replayed_value;
     diff.recorded_rule = rec ? rec->rule : "";
     diff.replayed_rule = d ? ds.ruleOf(*d) : "";
     report_.differences.push_back(std::move(diff));
   };
 
   for (const Decision& d : ds.params)
-    add(ds.spec(d).name, std::nullopt, &recorded.params[static_cast<std::size_t>(d.param)], &d);
+    add(ds.spec(d), std::nullopt, &recorded.params[static_cast<std::size_t>(d.param)], &d);
   for (int p : schema->frontierParams()) {
     const auto& rec_by_id = recorded.frontiers[static_cast<std::size_t>(p)];
     std::set<int> ids;  // both sides' frontiers: they differ only when a cycle failed
@@ -239,7 +239,7 @@ void Replayer::replayLine(std::string_view text, const std::string& source, int 
     for (int id : ids) {
       auto it = rec_by_id.find(id);
       const Decision* d = ds.frontierDecision(id, schema->at(p).name);
-      add(schema->at(p).name, id, it == rec_by_id.end() ? nullptr : &it->second, d);
+      add(schema->at(p), id, it == rec_by_id.end() ? nullptr : &it->second, d);
     }
   }
   ++report_.cycles;

@@ -16,19 +16,20 @@
 
 namespace ctxsar::context {
 
-/// One decision on which the replayed rules and the recording disagree (their values differ;
-/// the same value decided by another rule or line is not a difference).
+/// One decision on which the replayed rules and the recording disagree: their values differ (the
+/// same value decided by another rule or line is not a difference).
 struct ReplayDifference {
   double time_s = 0.0;  ///< the snapshot's time, seconds of mission time
   int line = 0;         ///< the line of the log that holds the snapshot (1-based)
   std::string param;    ///< the parameter's name, e.g. "max_speed"
   /// The frontier, for a per-frontier parameter (invalidate_frontier); empty for a per-cycle one.
   std::optional<int> frontier_id;
-  /// The values, as symbols. Empty only for a per-frontier parameter when that side holds no
-  /// decision for the frontier (its cycle failed, and the previous decisions in force are
-  /// those of a cycle that did not see this frontier).
-  std::optional<std::string> recorded, replayed;
-  /// "file:line" of the deciding rule, "default" for the schema's default, "" when no decision.
+  /// The values, as symbols: the values the robot acts on. A side that holds no decision for a
+  /// frontier (its cycle failed, and the decisions kept in force are those of a cycle that did
+  /// not see this frontier) counts as the parameter's default, as the explorer takes it.
+  std::string recorded, replayed;
+  /// "file:line" of the deciding rule, "default" for the schema's default, "" when that side
+  /// holds no decision for the frontier.
   std::string recorded_rule, replayed_rule;
 };
 

@@ -3,3 +3,4 @@ ctxsar_test(context_reasoner_test SOURCES reasoner_test.cpp LINKS ctxsar::contex
 target_include_directories(context_reasoner_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 ctxsar_test(context_hardcoded_equivalence_test SOURCES hardcoded_equivalence_test.cpp LINKS ctxsar::context)
 target_include_directories(context_hardcoded_equivalence_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+ctxsar_test(context_replay_test SOURCES replay_test.cpp LINKS ctxsar::context nlohmann_json::nlohmann_json)
