@@ -670,12 +670,12 @@ MissionSummary Mission::run() {
             wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                              std::chrono::duration<double>(t / m.opt.realtime)));
       for (int c : kCheckpoints)
-        if (k == std::lround(c / dt)) sum.explored_m2[c] = m.mapper->knownAreaM2();
+        if (k == std::lround(c / dt)) sum.explored_m2[c] = m.mapper->exploredAreaM2();
       if (m.sim->inComm()) reported.insert(m.victims.photographedIds().begin(),
                                            m.victims.photographedIds().end());
     }
     if (k % std::max(1L, std::lround(kTimelinePeriodS / dt)) == 0)
-      sum.explored_timeline.emplace_back(t, m.mapper->knownAreaM2());
+      sum.explored_timeline.emplace_back(t, m.mapper->exploredAreaM2());
     const bool alive = m.sim->alive();
     const bool cycle_now = k % cycle_every == 0;
     if (alive) cmd = m.control(t, cycle_now);
@@ -708,7 +708,7 @@ MissionSummary Mission::run() {
   }
 
   sum.end_time_s = t;
-  sum.explored_final_m2 = m.mapper->knownAreaM2();
+  sum.explored_final_m2 = m.mapper->exploredAreaM2();
   for (int c : kCheckpoints)
     if (c <= m.opt.duration_s + 1e-9 && !sum.explored_m2.contains(c))
       sum.explored_m2[c] = sum.explored_final_m2;

@@ -80,6 +80,7 @@ OccupancyMapper::OccupancyMapper(OccupancyMapperOptions options) : options_(opti
   log_odds_.assign(n, 0);
   scan_mark_.assign(n, 0);
   changed_flag_.assign(n, false);
+  explored_.assign(n, 0);
 }
 
 double OccupancyMapper::logOdds(world::Cell c) const {
@@ -89,6 +90,11 @@ double OccupancyMapper::logOdds(world::Cell c) const {
 double OccupancyMapper::knownAreaM2() const {
   const double r = grid_.geometry.resolution_m;
   return static_cast<double>(known_cells_) * r * r;
+}
+
+double OccupancyMapper::exploredAreaM2() const {
+  const double r = grid_.geometry.resolution_m;
+  return static_cast<double>(explored_cells_) * r * r;
 }
 
 void OccupancyMapper::update(std::size_t index, std::int16_t delta) {
@@ -101,6 +107,10 @@ void OccupancyMapper::update(std::size_t index, std::int16_t delta) {
   if (value == published) return;
   if (published == world::OccupancyGrid::kUnknown) ++known_cells_;
   if (value == world::OccupancyGrid::kUnknown) --known_cells_;
+  if (value != world::OccupancyGrid::kUnknown && !explored_[index]) {
+    explored_[index] = 1;
+    ++explored_cells_;
+  }
   published = value;
   if (!changed_flag_[index]) {
     changed_flag_[index] = true;
@@ -228,6 +238,8 @@ void OccupancyMapper::clear() {
   std::fill(changed_flag_.begin(), changed_flag_.end(), false);
   changes_ = MapChanges{};
   known_cells_ = 0;
+  std::fill(explored_.begin(), explored_.end(), 0);
+  explored_cells_ = 0;
 }
 
 }  // namespace ctxsar::robot

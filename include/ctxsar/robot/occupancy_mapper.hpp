@@ -69,8 +69,14 @@ class OccupancyMapper {
   double logOdds(world::Cell c) const;
   /// Number of cells currently published as free or occupied.
   std::size_t knownCellCount() const { return known_cells_; }
-  /// knownCellCount() times the cell area: the paper's "explored area" (Table 5), m².
+  /// knownCellCount() times the cell area, m². Can shrink: a cell whose evidence cancels out
+  /// is published unknown again.
   double knownAreaM2() const;
+  /// Cells that have been published free or occupied at least once since the last clear():
+  /// what the laser has observed while mapping was enabled. Never decreases.
+  std::size_t exploredCellCount() const { return explored_cells_; }
+  /// exploredCellCount() times the cell area: the paper's "explored area" (Table 5), m².
+  double exploredAreaM2() const;
   /// Returns the cells that changed since the previous call and forgets them.
   MapChanges takeChanges();
   /// Forgets everything: all cells unknown, no pending changes.
@@ -89,6 +95,8 @@ class OccupancyMapper {
   std::vector<bool> changed_flag_;
   MapChanges changes_;
   std::size_t known_cells_ = 0;
+  std::vector<std::uint8_t> explored_;  // per cell: ever published known
+  std::size_t explored_cells_ = 0;
 };
 
 }  // namespace ctxsar::robot

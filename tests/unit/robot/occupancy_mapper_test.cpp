@@ -146,6 +146,22 @@ TEST(OccupancyMapper, LogOddsClampAndAnOccupiedCellClearsAfterEightMisses) {
   }
 }
 
+TEST(OccupancyMapper, ExploredAreaNeverShrinksWhenACellTurnsUnknownAgain) {
+  OccupancyMapper m(smallMap());
+  const Pose2D pose{1.05, 1.05, 0.0};
+  for (int k = 0; k < 20; ++k) m.integrate(oneBeam(2.0f), pose);
+  const std::size_t known = m.knownCellCount(), explored = m.exploredCellCount();
+  EXPECT_EQ(known, explored);
+  for (int k = 1; k <= 8; ++k) m.integrate(oneBeam(3.0f), pose);  // (30, 10) is unknown again
+  ASSERT_EQ(at(m, 30, 10), OccupancyGrid::kUnknown);
+  EXPECT_EQ(m.exploredCellCount(), m.knownCellCount() + 1);  // counted once, still counted
+  EXPECT_GT(m.exploredCellCount(), explored);  // the longer beam explored ten more cells
+  const double r = m.geometry().resolution_m;
+  EXPECT_DOUBLE_EQ(m.exploredAreaM2(), m.exploredCellCount() * r * r);
+  m.clear();
+  EXPECT_EQ(m.exploredCellCount(), 0u);
+}
+
 TEST(OccupancyMapper, AHitWinsOverAMissInTheSameScanAndEachCellUpdatesOnce) {
   OccupancyMapper m(smallMap());
   LaserScan s = oneBeam(2.0f);
