@@ -51,3 +51,39 @@ add_test(NAME cli_experiment_campaign
   COMMAND ${CMAKE_COMMAND} -DCTXSAR=$<TARGET_FILE:ctxsar> -DWORKDIR=${PROJECT_SOURCE_DIR}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/experiment_campaign -P ${CMAKE_CURRENT_SOURCE_DIR}/experiment_campaign.cmake)
 set_tests_properties(cli_experiment_campaign PROPERTIES TIMEOUT 300)
+
+# ctxsar replay: a recorded 30 s mission (tests/data/replay/) replayed with its own rules, with
+# edited rules, truncated and malformed; and a fresh mission recorded and replayed.
+set(replay_data tests/data/replay)
+ctxsar_cli_test(replay_same_rules 0 ARGS replay ${replay_data}/mission_30s.jsonl --rules ${replay_data}/context_recorded.pl
+  STDOUT_HAS "^replayed 31 cycles of tests/data/replay/mission_30s.jsonl with [^:]*: 695 decisions compared, 0 differ\n$")
+ctxsar_cli_test(replay_same_rules_json 0 ARGS replay ${replay_data}/mission_30s.jsonl --rules ${replay_data}/context_recorded.pl --json
+  STDOUT_HAS "^{\n  \"differences\": \\[\\],\n  \"cycles\": 31,\n  \"compared\": 695,")
+ctxsar_cli_test(replay_edited_rule 1 ARGS replay ${replay_data}/mission_30s.jsonl --rules ${replay_data}/vict_weight_edit.pl
+  STDOUT_HAS "^t=0.0 vict_weight: recorded highVictWeight \\(context.pl:118\\), replayed medVictWeight \\(vict_weight_edit.pl:118\\)\n.*695 decisions compared, 21 differ\n$")
+ctxsar_cli_test(replay_edited_rule_json 1 ARGS replay ${replay_data}/mission_30s.jsonl --rules ${replay_data}/vict_weight_edit.pl --json
+  STDOUT_HAS "\"time\": 0.0,\n      \"param\": \"vict_weight\",\n      \"frontier\": null,\n      \"recorded\": \"highVictWeight\",\n      \"replayed\": \"medVictWeight\",\n      \"recorded_rule\": \"[^\"]*prolog/rules/context.pl:118\",\n      \"replayed_rule\": \"tests/data/replay/vict_weight_edit.pl:118\"")
+ctxsar_cli_test(replay_edited_frontier_rule 1 ARGS replay ${replay_data}/mission_30s.jsonl --rules ${replay_data}/frontier_edit.pl
+  STDOUT_HAS "t=[0-9.]+ invalidate_frontier\\[[0-9]+\\]: recorded true \\(context.pl:75\\), replayed false \\(frontier_edit.pl:75\\)\n.*, 49 differ\n$")
+ctxsar_cli_test(replay_failed_cycles 1 ARGS replay ${replay_data}/mission_30s.jsonl --rules ${replay_data}/throws_at_10.pl
+  STDOUT_HAS "21 replayed cycles failed" STDERR_HAS "t=10.0: the replayed cycle failed, the previous decisions stay in force: [^\n]*throws_at_10.pl:3")
+ctxsar_cli_test(replay_truncated_log 2 ARGS replay ${replay_data}/truncated.jsonl --rules ${replay_data}/vict_weight_edit.pl
+  STDOUT_HAS "t=4.0 vict_weight: .*incomplete: replayed 5 cycles"
+  STDERR_HAS "truncated.jsonl:6: malformed JSON.*replay stopped at line 6; the 5 good lines before it were replayed")
+ctxsar_cli_test(replay_malformed_snapshot_json 2 ARGS replay ${replay_data}/bad_pose.jsonl --rules ${replay_data}/context_recorded.pl --json
+  STDOUT_HAS "\"cycles\": 2,.*\"error\": \"tests/data/replay/bad_pose.jsonl:3: /snapshot/robot_pose: expected an array of 3 elements, got 2\""
+  STDERR_HAS "bad_pose.jsonl:3: /snapshot/robot_pose: expected an array of 3 elements")
+ctxsar_cli_test(replay_broken_rules 2 ARGS replay ${replay_data}/mission_30s.jsonl --rules tests/data/rules/broken.pl
+  STDERR_HAS "tests/data/rules/broken.pl:2: syntax error.*does not validate; nothing replayed")
+ctxsar_cli_test(replay_missing_rules 2 ARGS replay ${replay_data}/mission_30s.jsonl --rules tests/data/rules/no_such.pl
+  STDERR_HAS "no_such.pl: no such rule file")
+ctxsar_cli_test(replay_missing_log 2 ARGS replay ${replay_data}/no_such.jsonl --rules prolog/rules/context.pl
+  STDERR_HAS "no_such.jsonl: no such file or folder")
+ctxsar_cli_test(replay_folder_without_log 2 ARGS replay ${replay_data} --rules prolog/rules/context.pl
+  STDERR_HAS "replay: no snapshots.jsonl in this folder")
+ctxsar_cli_test(replay_without_rules 2 ARGS replay ${replay_data}/mission_30s.jsonl STDERR_HAS "--rules is required")
+ctxsar_cli_test(replay_help 0 ARGS replay --help STDOUT_HAS "0 no difference, 1 differences found, 2 bad input")
+add_test(NAME cli_replay_mission
+  COMMAND ${CMAKE_COMMAND} -DCTXSAR=$<TARGET_FILE:ctxsar> -DWORKDIR=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/replay_mission -P ${CMAKE_CURRENT_SOURCE_DIR}/replay_mission.cmake)
+set_tests_properties(cli_replay_mission PROPERTIES TIMEOUT 300)
