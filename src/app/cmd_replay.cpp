@@ -31,8 +31,10 @@ constexpr const char* kReplayHelp =
 // "12.0", "29.95": mission times are whole seconds but for the last cycle.
 std::string timeText(double t) {
   char buf[32];
-  if (std::abs(t * 10.0 - std::round(t * 10.0)) < 1e-6) std::snprintf(buf, sizeof buf, "%.1f", t);
-  else std::snprintf(buf, sizeof buf, "%g", t);
+  if (std::abs(t * 10.0 - std::round(t * 10.0)) < 1e-6)
+    std::snprintf(buf, sizeof buf, "%.1f", t);
+  else
+    std::snprintf(buf, sizeof buf, "%g", t);
   return buf;
 }
 
@@ -47,7 +49,8 @@ std::string paramText(const context::ReplayDifference& d) {
   return d.frontier_id ? d.param + "[" + std::to_string(*d.frontier_id) + "]" : d.param;
 }
 
-nlohmann::ordered_json toJson(const context::ReplayReport& report, const std::optional<std::string>& error) {
+nlohmann::ordered_json toJson(const context::ReplayReport& report,
+                              const std::optional<std::string>& error) {
   using J = nlohmann::ordered_json;
   J out;
   out["differences"] = J::array();
@@ -83,14 +86,16 @@ int runReplay(const ReplayArgs& args) {
   const context::LoadResult loaded = reasoner.load(args.rules);
   for (const auto& d : loaded.diagnostics) std::cerr << d.format() << "\n";
   if (!loaded.ok) {
-    std::cerr << "ctxsar: " << args.rules << ": the rule file does not validate; nothing replayed\n";
+    std::cerr << "ctxsar: " << args.rules
+              << ": the rule file does not validate; nothing replayed\n";
     return kExitBadInput;
   }
 
   context::Replayer replayer(reasoner, context::cachingMapLoader());
   replayer.onCycleError([](double t, const std::string& message) {
     std::cerr << "ctxsar: t=" << timeText(t)
-              << ": the replayed cycle failed, the previous decisions stay in force: " << message << "\n";
+              << ": the replayed cycle failed, the previous decisions stay in force: " << message
+              << "\n";
   });
   std::optional<std::string> error;
   int error_line = 0;
@@ -106,20 +111,23 @@ int runReplay(const ReplayArgs& args) {
     std::cout << toJson(report, error).dump(2) << "\n";
   } else {
     for (const auto& d : report.differences)
-      std::cout << "t=" << timeText(d.time_s) << " " << paramText(d) << ": recorded "
-                << d.recorded << " (" << shortRule(d.recorded_rule) << "), replayed "
-                << d.replayed << " (" << shortRule(d.replayed_rule) << ")\n";
+      std::cout << "t=" << timeText(d.time_s) << " " << paramText(d) << ": recorded " << d.recorded
+                << " (" << shortRule(d.recorded_rule) << "), replayed " << d.replayed << " ("
+                << shortRule(d.replayed_rule) << ")\n";
     std::cout << (error_line > 0 ? "incomplete: " : "") << "replayed " << report.cycles << " cycle"
-              << (report.cycles == 1 ? "" : "s") << " of " << log.string() << " with " << args.rules << ": "
-              << report.compared << " decisions compared, " << report.differences.size() << " differ";
-    if (report.failed_cycles > 0) std::cout << ", " << report.failed_cycles << " replayed cycles failed";
+              << (report.cycles == 1 ? "" : "s") << " of " << log.string() << " with " << args.rules
+              << ": " << report.compared << " decisions compared, " << report.differences.size()
+              << " differ";
+    if (report.failed_cycles > 0)
+      std::cout << ", " << report.failed_cycles << " replayed cycles failed";
     std::cout << "\n";
   }
   if (error) {
     std::cerr << "ctxsar: " << *error << "\n";
     if (error_line > 0)
-      std::cerr << "ctxsar: replay stopped at line " << error_line << "; the " << report.cycles << " good line"
-                << (report.cycles == 1 ? "" : "s") << " before it were replayed and are reported\n";
+      std::cerr << "ctxsar: replay stopped at line " << error_line << "; the " << report.cycles
+                << " good line" << (report.cycles == 1 ? "" : "s")
+                << " before it were replayed and are reported\n";
     return kExitBadInput;
   }
   return report.differences.empty() ? kExitOk : kExitCheckFailed;
@@ -129,16 +137,20 @@ int runReplay(const ReplayArgs& args) {
 
 void registerReplayCommand(CLI::App& app, Runner& run) {
   auto args = std::make_shared<ReplayArgs>();
-  auto* r = app.add_subcommand("replay", "Decisions of other rules on a recorded mission (snapshots.jsonl)");
+  auto* r = app.add_subcommand("replay",
+                               "Decisions of other rules on a recorded mission (snapshots.jsonl)");
   r->footer(kReplayHelp);
   r->add_option("LOG", args->log, "a mission's snapshots.jsonl, or its output folder")->required();
   r->add_option("--rules", args->rules, "the rule file to replay")->required();
-  r->add_flag("--json", args->json,
-              "print one JSON document {\"differences\": [{time, param, frontier, recorded, replayed, "
-              "recorded_rule, replayed_rule, line}], \"cycles\": N, \"compared\": M, \"failed_cycles\": K}");
-  r->add_flag("--trusted", args->trusted,
-              "lift the restrictions on what rules may call (halt, shell, files, sockets, blocking or "
-              "state-changing calls): only for rule files trusted like the robot's own code");
+  r->add_flag(
+      "--json", args->json,
+      "print one JSON document {\"differences\": [{time, param, frontier, recorded, replayed, "
+      "recorded_rule, replayed_rule, line}], \"cycles\": N, \"compared\": M, \"failed_cycles\": "
+      "K}");
+  r->add_flag(
+      "--trusted", args->trusted,
+      "lift the restrictions on what rules may call (halt, shell, files, sockets, blocking or "
+      "state-changing calls): only for rule files trusted like the robot's own code");
   r->callback([&run, args] { run = [args] { return runReplay(*args); }; });
 }
 

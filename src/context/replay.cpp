@@ -22,7 +22,7 @@ struct Recorded {
 
 /// A log line's recorded decisions, checked against the schema.
 struct RecordedDecisions {
-  std::vector<Recorded> params;                 ///< by schema index (per-frontier ones unused)
+  std::vector<Recorded> params;                    ///< by schema index (per-frontier ones unused)
   std::vector<std::map<int, Recorded>> frontiers;  ///< by schema index: frontier id -> decision
 };
 
@@ -38,7 +38,8 @@ class LineReader {
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
     throw InputError(source_, line_, path + ": " + what);
   }
-  const std::string& string(const json& obj, const std::string& key, const std::string& path) const {
+  const std::string& string(const json& obj, const std::string& key,
+                            const std::string& path) const {
     auto it = obj.find(key);
     if (it == obj.end()) fail(path + "/" + key, "missing required key");
     if (!it->is_string()) fail(path + "/" + key, "expected a string, got " + shown(*it));
@@ -56,11 +57,13 @@ class LineReader {
 
 RecordedDecisions readRecorded(const json& d, const Schema& schema, const LineReader& r) {
   if (!d.is_object())
-    r.fail("/decisions", "expected an object keyed by parameter name (the shape of `rules eval --json`), got " +
-                             shown(d));
+    r.fail("/decisions",
+           "expected an object keyed by parameter name (the shape of `rules eval --json`), got " +
+               shown(d));
   for (const auto& [key, value] : d.items()) {
     (void)value;
-    if (schema.indexOf(key) < 0) r.fail("/decisions/" + key, "unknown parameter (not in the schema)");
+    if (schema.indexOf(key) < 0)
+      r.fail("/decisions/" + key, "unknown parameter (not in the schema)");
   }
   RecordedDecisions out;
   out.params.resize(schema.params().size());
@@ -69,11 +72,13 @@ RecordedDecisions readRecorded(const json& d, const Schema& schema, const LineRe
     const ParamSpec& spec = schema.at(p);
     const std::string path = "/decisions/" + spec.name;
     auto it = d.find(spec.name);
-    if (it == d.end()) r.fail(path, "missing: the recorded decisions name every parameter of the schema");
+    if (it == d.end())
+      r.fail(path, "missing: the recorded decisions name every parameter of the schema");
     out.params[static_cast<std::size_t>(p)] = r.decision(*it, path);
     if (spec.scope != ParamScope::Frontier) continue;
     auto fs = it->find("frontiers");
-    if (fs == it->end()) r.fail(path + "/frontiers", "missing required key (a per-frontier parameter)");
+    if (fs == it->end())
+      r.fail(path + "/frontiers", "missing required key (a per-frontier parameter)");
     if (!fs->is_array()) r.fail(path + "/frontiers", "expected an array, got " + shown(*fs));
     auto& by_id = out.frontiers[static_cast<std::size_t>(p)];
     for (std::size_t i = 0; i < fs->size(); ++i) {
@@ -100,8 +105,10 @@ std::optional<std::map<std::string, std::string_view>> topLevelValues(std::strin
   };
   auto skipString = [&]() -> bool {  // at '"'; leaves i after the closing quote
     for (++i; i < t.size(); ++i) {
-      if (t[i] == '\\') ++i;
-      else if (t[i] == '"') return ++i, true;
+      if (t[i] == '\\')
+        ++i;
+      else if (t[i] == '"')
+        return ++i, true;
     }
     return false;
   };
@@ -151,7 +158,8 @@ std::optional<std::map<std::string, std::string_view>> topLevelValues(std::strin
 
 }  // namespace
 
-Replayer::Replayer(Reasoner& reasoner, MapLoader loader) : reasoner_(reasoner), loader_(std::move(loader)) {}
+Replayer::Replayer(Reasoner& reasoner, MapLoader loader)
+    : reasoner_(reasoner), loader_(std::move(loader)) {}
 
 void Replayer::onCycleError(std::function<void(double, const std::string&)> handler) {
   on_cycle_error_ = std::move(handler);
@@ -159,7 +167,8 @@ void Replayer::onCycleError(std::function<void(double, const std::string&)> hand
 
 void Replayer::replayLine(std::string_view text, const std::string& source, int line_no,
                           const std::filesystem::path& base_dir) {
-  if (reasoner_.rulesFile().empty()) throw LogicError("Replayer::replayLine: the reasoner has no rules loaded");
+  if (reasoner_.rulesFile().empty())
+    throw LogicError("Replayer::replayLine: the reasoner has no rules loaded");
   const LineReader r(source, line_no);
   // Malformed JSON anywhere on the line: nlohmann's message for the whole line says where.
   auto malformed = [&]() -> InputError {
@@ -170,16 +179,19 @@ void Replayer::replayLine(std::string_view text, const std::string& source, int 
       std::string what = e.what();
       if (auto pos = what.find("parse error"); pos != std::string::npos) what = what.substr(pos);
       return InputError(source, line_no,
-                        "malformed JSON (expected one {\"snapshot\": ..., \"decisions\": ...} object per line): " +
+                        "malformed JSON (expected one {\"snapshot\": ..., \"decisions\": ...} "
+                        "object per line): " +
                             what);
     }
-    return InputError(source, line_no, "expected {\"snapshot\": {...}, \"decisions\": {...}}, got " + shown(whole));
+    return InputError(source, line_no,
+                      "expected {\"snapshot\": {...}, \"decisions\": {...}}, got " + shown(whole));
   };
   const auto values = topLevelValues(text);
   if (!values) throw malformed();
   for (const auto& [key, value] : *values) {
     (void)value;
-    if (key != "snapshot" && key != "decisions") r.fail("/" + key, "unknown key (expected snapshot, decisions)");
+    if (key != "snapshot" && key != "decisions")
+      r.fail("/" + key, "unknown key (expected snapshot, decisions)");
   }
   for (const char* key : {"snapshot", "decisions"})
     if (!values->contains(key)) r.fail(std::string("/") + key, "missing required key");
@@ -198,7 +210,8 @@ void Replayer::replayLine(std::string_view text, const std::string& source, int 
     snapshot = parseSnapshot(values->at("snapshot"), source, base_dir, loader_);
   } catch (const InputError& e) {
     if (e.message().starts_with("malformed JSON")) throw malformed();
-    throw InputError(source, line_no, e.message().starts_with("/") ? "/snapshot" + e.message() : e.message());
+    throw InputError(source, line_no,
+                     e.message().starts_with("/") ? "/snapshot" + e.message() : e.message());
   }
   const auto schema = reasoner_.schema();
   const RecordedDecisions recorded = readRecorded(decisions, *schema, r);
@@ -210,7 +223,8 @@ void Replayer::replayLine(std::string_view text, const std::string& source, int 
   }
   const Decisions& ds = result.decisions;
 
-  auto add = [&](const ParamSpec& spec, std::optional<int> frontier, const Recorded* rec, const Decision* d) {
+  auto add = [&](const ParamSpec& spec, std::optional<int> frontier, const Recorded* rec,
+                 const Decision* d) {
     ++report_.compared;
     // No decision for a frontier: the explorer takes the default.
     const std::string& dflt = spec.domain.at(static_cast<std::size_t>(spec.default_index)).symbol;
@@ -254,12 +268,14 @@ const ReplayReport& Replayer::replayFile(const std::filesystem::path& log) {
   int line_no = 0, replayed = 0;
   while (std::getline(in, line)) {
     ++line_no;
-    if (std::all_of(line.begin(), line.end(), [](unsigned char c) { return std::isspace(c); })) continue;
+    if (std::all_of(line.begin(), line.end(), [](unsigned char c) { return std::isspace(c); }))
+      continue;
     replayLine(line, source, line_no, base);
     ++replayed;
   }
   if (in.bad()) throw InputError(source, line_no, "read error");
-  if (replayed == 0) throw InputError(source, 0, "no cycle recorded (expected one JSON line per context cycle)");
+  if (replayed == 0)
+    throw InputError(source, 0, "no cycle recorded (expected one JSON line per context cycle)");
   return report_;
 }
 
@@ -269,12 +285,14 @@ std::filesystem::path resolveReplayLog(const std::filesystem::path& file_or_fold
     auto log = file_or_folder / "snapshots.jsonl";
     if (!std::filesystem::is_regular_file(log, ec))
       throw InputError(file_or_folder.string(), 0,
-                       "no snapshots.jsonl in this folder (expected a mission output folder or a snapshots.jsonl)");
+                       "no snapshots.jsonl in this folder (expected a mission output folder or a "
+                       "snapshots.jsonl)");
     return log;
   }
   if (!std::filesystem::exists(file_or_folder, ec))
-    throw InputError(file_or_folder.string(), 0,
-                     "no such file or folder (expected a snapshots.jsonl or a mission output folder)");
+    throw InputError(
+        file_or_folder.string(), 0,
+        "no such file or folder (expected a snapshots.jsonl or a mission output folder)");
   return file_or_folder;
 }
 

@@ -35,11 +35,12 @@ struct ReplayDifference {
 
 /// What a replay did so far.
 struct ReplayReport {
-  std::size_t cycles = 0;         ///< log lines replayed (one context cycle each)
-  std::size_t compared = 0;       ///< decisions compared: per-cycle parameters, and per-frontier
-                                  ///< parameters once per frontier
-  std::size_t failed_cycles = 0;  ///< replayed cycles in which the rules raised or exceeded their
-                                  ///< bound (the previous decisions stayed in force, as in a mission)
+  std::size_t cycles = 0;    ///< log lines replayed (one context cycle each)
+  std::size_t compared = 0;  ///< decisions compared: per-cycle parameters, and per-frontier
+                             ///< parameters once per frontier
+  std::size_t failed_cycles =
+      0;  ///< replayed cycles in which the rules raised or exceeded their
+          ///< bound (the previous decisions stayed in force, as in a mission)
   std::vector<ReplayDifference> differences;  ///< in log order, per-cycle parameters first
 };
 

@@ -83,7 +83,8 @@ TEST(Replay, SameRulesReportNoDifference) {
   EXPECT_EQ(r.compared, expected);
   EXPECT_GT(r.compared, 31u * 14u);  // the log has frontiers
   EXPECT_EQ(r.failed_cycles, 0u);
-  EXPECT_TRUE(r.differences.empty()) << r.differences.front().param << " at t=" << r.differences.front().time_s;
+  EXPECT_TRUE(r.differences.empty())
+      << r.differences.front().param << " at t=" << r.differences.front().time_s;
 }
 
 TEST(Replay, AnEditedZoneRuleDiffersExactlyWhereTheRecordedRuleDecided) {
@@ -117,7 +118,8 @@ TEST(Replay, AnEditedZoneRuleDiffersExactlyWhereTheRecordedRuleDecided) {
 TEST(Replay, AnEditedFrontierRuleDiffersPerFrontier) {
   Fixture f("frontier_edit.pl");
   const ReplayReport& r = f.replayer.replayFile(kLog);
-  std::set<std::pair<int, int>> expected;  // (line, frontier id) the recording invalidated by line 75
+  std::set<std::pair<int, int>>
+      expected;  // (line, frontier id) the recording invalidated by line 75
   int line = 0;
   for (const auto& rec : logRecords()) {
     ++line;
@@ -168,7 +170,8 @@ TEST(Replay, AFailedCycleKeepsThePreviousDecisionsAsInAMission) {
   EXPECT_EQ(found_speed, rec20["max_speed"]["value"] != "lowSpeed");
   // A frontier first seen after t = 9 has no decision in force: the explorer's default (false).
   std::set<int> ids_at_9;
-  for (const auto& fr : records.at(9)["decisions"]["invalidate_frontier"]["frontiers"]) ids_at_9.insert(fr["id"].get<int>());
+  for (const auto& fr : records.at(9)["decisions"]["invalidate_frontier"]["frontiers"])
+    ids_at_9.insert(fr["id"].get<int>());
   int checked = 0;
   for (const auto& fr : rec20["invalidate_frontier"]["frontiers"]) {
     const int id = fr["id"];
@@ -212,9 +215,11 @@ TEST(Replay, MalformedLinesNameWhatWasExpected) {
     EXPECT_EQ(f.replayer.report().cycles, 2u);
     return e.message();
   };
-  EXPECT_TRUE(contains(errorOf("[1, 2]"), "expected {\"snapshot\": {...}, \"decisions\": {...}}, got [1,2]"));
+  EXPECT_TRUE(contains(errorOf("[1, 2]"),
+                       "expected {\"snapshot\": {...}, \"decisions\": {...}}, got [1,2]"));
   EXPECT_TRUE(contains(errorOf("{\"snapshot\": {}}"), "/decisions: missing required key"));
-  EXPECT_TRUE(contains(errorOf("{\"snapshot\": {}, \"decisions\": {}, \"extra\": 1}"), "/extra: unknown key"));
+  EXPECT_TRUE(contains(errorOf("{\"snapshot\": {}, \"decisions\": {}, \"extra\": 1}"),
+                       "/extra: unknown key"));
 
   auto record = nlohmann::json::parse(lines[2]);
   auto withSnapshot = [&](const std::string& key, const nlohmann::json& v) {
@@ -234,14 +239,17 @@ TEST(Replay, MalformedLinesNameWhatWasExpected) {
   EXPECT_TRUE(contains(errorOf(unknownParam.dump()), "/decisions/max_sped: unknown parameter"));
   auto numericValue = record;
   numericValue["decisions"]["max_jog"]["value"] = 1.0;
-  EXPECT_TRUE(contains(errorOf(numericValue.dump()), "/decisions/max_jog/value: expected a string, got 1.0"));
+  EXPECT_TRUE(contains(errorOf(numericValue.dump()),
+                       "/decisions/max_jog/value: expected a string, got 1.0"));
   auto noFrontiers = record;
   noFrontiers["decisions"]["invalidate_frontier"].erase("frontiers");
-  EXPECT_TRUE(contains(errorOf(noFrontiers.dump()), "/decisions/invalidate_frontier/frontiers: missing"));
+  EXPECT_TRUE(
+      contains(errorOf(noFrontiers.dump()), "/decisions/invalidate_frontier/frontiers: missing"));
   auto frontierWithoutId = record;
   ASSERT_FALSE(frontierWithoutId["decisions"]["invalidate_frontier"]["frontiers"].empty());
   frontierWithoutId["decisions"]["invalidate_frontier"]["frontiers"][0].erase("id");
-  EXPECT_TRUE(contains(errorOf(frontierWithoutId.dump()), "/decisions/invalidate_frontier/frontiers/0/id: missing"));
+  EXPECT_TRUE(contains(errorOf(frontierWithoutId.dump()),
+                       "/decisions/invalidate_frontier/frontiers/0/id: missing"));
 }
 
 TEST(Replay, BlankLinesAreSkippedAndAnEmptyLogIsBadInput) {
