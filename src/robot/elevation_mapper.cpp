@@ -1,11 +1,12 @@
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/robot/elevation_mapper.hpp>
 #include <octomap/OcTree.h>
 #include <string>
-#include <unordered_map>
 #include <unordered_set>
 
 namespace ctxsar::robot {
@@ -49,6 +50,174 @@ struct StepRun {
 
 constexpr int kStepSpanBins = 2;  // a step is looked for as the height change over two bins
 
+// An OcTreeKey packed into 48 bits (x, y, z: 16 bits each).
+std::uint64_t pack(const octomap::OcTreeKey& k) {
+  return (static_cast<std::uint64_t>(k[0]) << 32) | (static_cast<std::uint64_t>(k[1]) << 16) |
+         k[2];
+}
+octomap::OcTreeKey unpack(std::uint64_t p) {
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(p >> 32),
+                            static_cast<octomap::key_type>(p >> 16),
+                            static_cast<octomap::key_type>(p));
+}
+
+// The per-voxel z statistics: an open-addressing hash table (linear probing, power-of-two size,
+// at most half full) from packed keys. Entries are never removed (clear() drops the table).
+class ZStatTable {
+ public:
+  ZStat& at(std::uint64_t key) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    Slot& s = slots_[find(key)];
+    if (s.key != kEmpty) return s.stat;
+    s.key = key;
+    ++size_;
+    return s.stat;
+  }
+  const ZStat* get(std::uint64_t key) const {
+    if (slots_.empty()) return nullptr;
+    const Slot& s = slots_[find(key)];
+    return s.key == kEmpty ? nullptr : &s.stat;
+  }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // never a 48-bit key
+  struct Slot {
+    std::uint64_t key = kEmpty;
+    ZStat stat;
+  };
+  std::size_t find(std::uint64_t key) const {
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t i = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+    while (slots_[i].key != kEmpty && slots_[i].key != key) i = (i + 1) & mask;
+    return i;
+  }
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(std::max<std::size_t>(1024, 2 * old.size()), Slot{});
+    for (const Slot& s : old)
+      if (s.key != kEmpty) slots_[find(s.key)] = s;
+  }
+  std::vector<Slot> slots_;
+  std::size_t size_ = 0;
+};
+
+// OcTree::search for a run of nearby keys: the path from the root to the last key's leaf is
+// kept, so the next key descends only from where the two keys' paths part (a column's next
+// voxel: one or two levels instead of sixteen). Returns what search(key) returns: the leaf,
+// the pruned inner node that covers it, or nullptr for unknown space.
+class KeySearch {
+ public:
+  explicit KeySearch(const octomap::OcTree& t) : tree_(t) { path_[0] = t.getRoot(); }
+  const octomap::OcTreeNode* find(const octomap::OcTreeKey& key) {
+    if (path_[0] == nullptr) return nullptr;
+    constexpr int kDepth = 16;  // octomap::OcTree's tree_depth
+    int from = 0;               // the depth from which the path must be walked again
+    if (have_last_) {
+      const unsigned diff = static_cast<unsigned>((key[0] ^ last_[0]) | (key[1] ^ last_[1]) |
+                                                  (key[2] ^ last_[2]));
+      // The node at depth d is fixed by key bits 15 .. 16 - d: with the highest differing bit
+      // b, the nodes down to depth 15 - b are shared.
+      from = diff == 0 ? valid_ : std::min(valid_, kDepth - static_cast<int>(std::bit_width(diff)));
+      if (diff == 0) return result_;
+    }
+    have_last_ = true;
+    last_ = key;
+    const octomap::OcTreeNode* node = path_[from];
+    for (int d = from; d < kDepth; ++d) {
+      const unsigned pos = octomap::computeChildIdx(key, kDepth - 1 - d);
+      if (!tree_.nodeChildExists(node, pos)) {
+        valid_ = d;
+        result_ = tree_.nodeHasChildren(node) ? nullptr : node;
+        return result_;
+      }
+      node = tree_.getNodeChild(node, pos);
+      path_[d + 1] = node;
+    }
+    valid_ = kDepth;
+    result_ = node;
+    return result_;
+  }
+
+ private:
+  const octomap::OcTree& tree_;
+  std::array<const octomap::OcTreeNode*, 17> path_{};  // path_[d]: the node at depth d
+  int valid_ = 0;                                      // path_[0 .. valid_] is the last key's
+  bool have_last_ = false;
+  octomap::OcTreeKey last_;
+  const octomap::OcTreeNode* result_ = nullptr;
+};
+
+constexpr std::uint64_t kUpdateSeparator = ~std::uint64_t{0};  // never a 48-bit key
+
+// A set of packed keys that remembers the insertion order: open addressing over a table that
+// is reused (only the slots used are cleared), so deduplicating a sweep allocates nothing.
+class KeySet {
+ public:
+  void clear() {
+    for (const std::size_t i : used_) slots_[i] = kEmpty;
+    used_.clear();
+    order_.clear();
+  }
+  void insert(std::uint64_t key) {
+    if (2 * (order_.size() + 1) > slots_.size()) grow();
+    const std::size_t i = slot(key);
+    if (slots_[i] == kEmpty) {
+      slots_[i] = key;
+      used_.push_back(i);
+      order_.push_back(key);
+    }
+  }
+  bool contains(std::uint64_t key) const {
+    return !slots_.empty() && slots_[slot(key)] == key;
+  }
+  const std::vector<std::uint64_t>& inOrder() const { return order_; }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  std::size_t slot(std::uint64_t key) const {
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t i = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+    while (slots_[i] != kEmpty && slots_[i] != key) i = (i + 1) & mask;
+    return i;
+  }
+  void grow() {
+    slots_.assign(std::max<std::size_t>(4096, 2 * slots_.size()), kEmpty);
+    used_.clear();
+    for (const std::uint64_t k : order_) {
+      const std::size_t i = slot(k);
+      slots_[i] = k;
+      used_.push_back(i);
+    }
+  }
+  std::vector<std::uint64_t> slots_;
+  std::vector<std::size_t> used_;      // the slots holding a key
+  std::vector<std::uint64_t> order_;   // the keys in insertion order
+};
+
+// The critical cells: the sparse set (the truth, for counts and wide queries) and a bitmap over
+// their bounding box (grown by a margin when a mark falls outside), for isCritical's hot path.
+struct CriticalLayer {
+  std::unordered_set<std::uint64_t> cells;
+  std::int64_t x0 = 0, y0 = 0, w = 0, h = 0;  // the bitmap's box, in cells
+  std::vector<std::uint64_t> bits;          // row-major, w * h bits
+  static constexpr std::int64_t kMargin = 256;
+  static constexpr std::int64_t kMaxBits = std::int64_t{1} << 28;  // 32 MB; beyond, the set
+
+  bool test(std::int64_t ix, std::int64_t iy) const {
+    const std::int64_t x = ix - x0, y = iy - y0;
+    if (x < 0 || y < 0 || x >= w || y >= h) return false;
+    const auto i = static_cast<std::uint64_t>(y * w + x);
+    return (bits[i >> 6] >> (i & 63)) & 1U;
+  }
+  bool covers(std::int64_t ix, std::int64_t iy) const {
+    return ix >= x0 && iy >= y0 && ix < x0 + w && iy < y0 + h;
+  }
+  void set(std::int64_t ix, std::int64_t iy) {
+    const auto i = static_cast<std::uint64_t>((iy - y0) * w + (ix - x0));
+    bits[i >> 6] |= std::uint64_t{1} << (i & 63);
+  }
+};
+
 }  // namespace
 
 struct ElevationMapper::Impl {
@@ -57,22 +226,34 @@ struct ElevationMapper::Impl {
     tree.setProbMiss(o.prob_miss);
   }
   octomap::OcTree tree;
-  std::unordered_map<octomap::OcTreeKey, ZStat, octomap::OcTreeKey::KeyHash> z_stats;
-  std::unordered_set<std::uint64_t> critical;
-  // Scratch sets reused by every integrate() (cleared, not freed).
-  octomap::KeySet free_keys, occupied_keys;
+  ZStatTable z_stats;
+  CriticalLayer critical;
+  bool bitmap_ok = true;  // false once the critical box outgrew kMaxBits: isCritical uses the set
+  // Scratch reused by every integrate() (cleared, not freed): packed keys of the sweep.
+  KeySet free_keys, occupied_keys;
+  std::vector<std::uint64_t> updates;  // the voxels to update: misses, kUpdateSeparator, hits
   octomap::KeyRay ray;
+  // The integration throttle: the last integrated sweep's origin and heading.
+  bool have_last = false;
+  Point3 last_origin;
+  double last_heading_rad = 0.0;
+  int skipped = 0;
 };
 
 namespace {
 
-bool cellKey(double x_m, double y_m, double res, std::uint64_t& key) {
+// The critical layer's cell of a world point, and its key in the sparse set.
+bool cellOf(double x_m, double y_m, double res, std::int64_t& ix, std::int64_t& iy) {
   const double fx = std::floor(x_m / res), fy = std::floor(y_m / res);
   if (!(std::fabs(fx) < 2.0e9 && std::fabs(fy) < 2.0e9)) return false;
-  const auto ix = static_cast<std::uint32_t>(static_cast<std::int64_t>(fx) + (1LL << 31));
-  const auto iy = static_cast<std::uint32_t>(static_cast<std::int64_t>(fy) + (1LL << 31));
-  key = (static_cast<std::uint64_t>(ix) << 32) | iy;
+  ix = static_cast<std::int64_t>(fx);
+  iy = static_cast<std::int64_t>(fy);
   return true;
+}
+std::uint64_t cellKey(std::int64_t ix, std::int64_t iy) {
+  const auto ux = static_cast<std::uint32_t>(ix + (1LL << 31));
+  const auto uy = static_cast<std::uint32_t>(iy + (1LL << 31));
+  return (static_cast<std::uint64_t>(ux) << 32) | uy;
 }
 
 }  // namespace
@@ -129,6 +310,12 @@ ElevationMapper::ElevationMapper(ElevationMapperOptions options) : options_(opti
               o.min_known_lane_fraction <= 1.0,
           "min_known_lane_fraction", o.min_known_lane_fraction, "in (0, 1]");
   require(o.stairs_min_steps >= 2, "stairs_min_steps", o.stairs_min_steps, ">= 2");
+  require(nonneg(o.min_travel_m) && o.min_travel_m <= 10.0, "min_travel_m", o.min_travel_m,
+          "in [0, 10]");
+  require(nonneg(o.min_turn_rad) && o.min_turn_rad <= M_PI, "min_turn_rad", o.min_turn_rad,
+          "in [0, pi]");
+  require(o.max_skipped_sweeps >= 0 && o.max_skipped_sweeps <= 1000, "max_skipped_sweeps",
+          o.max_skipped_sweeps, "in [0, 1000]");
   impl_ = std::make_unique<Impl>(options_);
 }
 
@@ -164,56 +351,110 @@ bool ElevationMapper::integrate(const TiltedScanCloud& cloud) {
     }
   }
 
-  auto& free_keys = impl_->free_keys;
-  auto& occupied_keys = impl_->occupied_keys;
+  // The throttle: a sweep taken from (almost) where the last integrated one was, looking the
+  // same way, sees the same voxels again; it is skipped, up to max_skipped_sweeps in a row.
+  const auto& opt = options_;
+  auto& im = *impl_;
+  double hx = 0.0, hy = 0.0;  // mean horizontal beam direction: the sweep's heading
+  auto addDirection = [&](const Point3& p) {
+    const double dx = p.x_m - o.x_m, dy = p.y_m - o.y_m, len = std::hypot(dx, dy);
+    if (len > 1e-9) hx += dx / len, hy += dy / len;
+  };
+  for (const Point3& p : cloud.hits) addDirection(p);
+  for (const Point3& p : cloud.no_returns) addDirection(p);
+  const double heading = std::atan2(hy, hx);
+  if (im.have_last && im.skipped < opt.max_skipped_sweeps) {
+    const double moved = std::sqrt((o.x_m - im.last_origin.x_m) * (o.x_m - im.last_origin.x_m) +
+                                   (o.y_m - im.last_origin.y_m) * (o.y_m - im.last_origin.y_m) +
+                                   (o.z_m - im.last_origin.z_m) * (o.z_m - im.last_origin.z_m));
+    const double turned = std::fabs(std::remainder(heading - im.last_heading_rad, 2.0 * M_PI));
+    if (moved + 1e-9 < opt.min_travel_m && turned + 1e-9 < opt.min_turn_rad) {
+      ++im.skipped;
+      return false;
+    }
+  }
+  im.have_last = true;
+  im.last_origin = o;
+  im.last_heading_rad = heading;
+  im.skipped = 0;
+
+  // Keys are collected packed and deduplicated: each voxel is updated once per sweep, a hit
+  // winning over a miss (insertPointCloud's rule), in the order the beams first reach them.
+  auto& free_keys = im.free_keys;
+  auto& occupied_keys = im.occupied_keys;
   free_keys.clear();
   occupied_keys.clear();
   const octomap::point3d origin(static_cast<float>(o.x_m), static_cast<float>(o.y_m),
                                 static_cast<float>(o.z_m));
-  const bool rays = options_.ray_mode == ElevationRayMode::kShortRays;
+  const bool rays = opt.ray_mode == ElevationRayMode::kShortRays;
   auto clearTail = [&](const Point3& p) {
     const octomap::point3d end(static_cast<float>(p.x_m), static_cast<float>(p.y_m),
                                static_cast<float>(p.z_m));
     octomap::point3d start = origin;
     const octomap::point3d d = end - origin;
     const double len = d.norm();
-    if (len > options_.short_ray_m) {
-      start = end - d * static_cast<float>(options_.short_ray_m / len);
+    if (len > opt.short_ray_m) {
+      start = end - d * static_cast<float>(opt.short_ray_m / len);
     }
-    if (t.computeRayKeys(start, end, impl_->ray)) {
-      free_keys.insert(impl_->ray.begin(), impl_->ray.end());
+    if (t.computeRayKeys(start, end, im.ray)) {
+      for (const auto& k : im.ray) free_keys.insert(pack(k));
     }
   };
   for (const Point3& p : cloud.hits) {
     t.coordToKeyChecked(p.x_m, p.y_m, p.z_m, key);
     if (rays) clearTail(p);
-    occupied_keys.insert(key);
-    ZStat& s = impl_->z_stats[key];
-    if (s.count >= kZStatCap) {
-      s.sum_m *= 0.5;
-      s.count /= 2;
+    const std::uint64_t packed = pack(key);
+    occupied_keys.insert(packed);
+    ZStat& st = im.z_stats.at(packed);
+    if (st.count >= kZStatCap) {
+      st.sum_m *= 0.5;
+      st.count /= 2;
     }
-    s.sum_m += p.z_m;
-    ++s.count;
+    st.sum_m += p.z_m;
+    ++st.count;
   }
   if (rays) {
     for (const Point3& p : cloud.no_returns) clearTail(p);
   }
-  // As insertPointCloud: each voxel is updated once per sweep, a hit winning over a miss.
-  for (const auto& k : free_keys) {
-    if (occupied_keys.find(k) == occupied_keys.end()) t.updateNode(k, false);
+  // OcTree::updateNode first searches the voxel and leaves it alone when it is already clamped
+  // in the update's direction. The same test is made here, before any update, with a search
+  // that reuses the path of the previous key (a beam's keys are neighbours): clamped voxels —
+  // most of them once an area has been seen a few times — then cost a step or two of a descent
+  // instead of two full ones. Testing before updating gives the same answers, since updating
+  // one voxel never changes another voxel's value.
+  auto& todo = im.updates;
+  todo.clear();
+  {
+    KeySearch search(t);
+    const float clamp_min = t.getClampingThresMinLog(), clamp_max = t.getClampingThresMaxLog();
+    for (const std::uint64_t k : free_keys.inOrder()) {
+      if (occupied_keys.contains(k)) continue;
+      const octomap::OcTreeNode* n = search.find(unpack(k));
+      if (n == nullptr || n->getLogOdds() > clamp_min) todo.push_back(k);
+    }
+    todo.push_back(kUpdateSeparator);
+    for (const std::uint64_t k : occupied_keys.inOrder()) {
+      const octomap::OcTreeNode* n = search.find(unpack(k));
+      if (n == nullptr || n->getLogOdds() < clamp_max) todo.push_back(k);
+    }
   }
-  for (const auto& k : occupied_keys) t.updateNode(k, true);
+  bool occupied = false;
+  for (const std::uint64_t k : todo) {
+    if (k == kUpdateSeparator) {
+      occupied = true;
+      continue;
+    }
+    t.updateNode(unpack(k), occupied);
+  }
   return true;
 }
+
 
 namespace {
 
 // One column of the OcTree read as ground: the top occupied voxel in the band, or missing
 // ground (no occupied voxel, but free space seen well below the floor), or unknown.
-ColumnState readColumn(const octomap::OcTree& t,
-                       const std::unordered_map<octomap::OcTreeKey, ZStat,
-                                                octomap::OcTreeKey::KeyHash>& z_stats,
+ColumnState readColumn(const octomap::OcTree& t, KeySearch& search, const ZStatTable& z_stats,
                        const ElevationMapperOptions& o, double x_m, double y_m, double floor_z_m,
                        double& z_m) {
   octomap::OcTreeKey top, bottom;
@@ -226,12 +467,11 @@ ColumnState readColumn(const octomap::OcTree& t,
   bool free_below = false;
   for (unsigned kz = top[2];; --kz) {
     const octomap::OcTreeKey k(top[0], top[1], static_cast<octomap::key_type>(kz));
-    const octomap::OcTreeNode* n = t.search(k);
+    const octomap::OcTreeNode* n = search.find(k);
     if (n != nullptr) {
       if (t.isNodeOccupied(n)) {
-        const auto it = z_stats.find(k);
-        z_m = (it != z_stats.end() && it->second.count > 0) ? it->second.sum_m / it->second.count
-                                                            : t.keyToCoord(k.k[2]);
+        const ZStat* st = z_stats.get(pack(k));
+        z_m = (st != nullptr && st->count > 0) ? st->sum_m / st->count : t.keyToCoord(k.k[2]);
         return ColumnState::kGround;
       }
       if (t.keyToCoord(k.k[2]) + half <= free_limit) free_below = true;
@@ -255,7 +495,8 @@ double median(std::vector<double>& v) {
 
 bool ElevationMapper::groundHeight(double x_m, double y_m, double floor_z_m, double& z_m) const {
   if (!std::isfinite(x_m) || !std::isfinite(y_m) || !std::isfinite(floor_z_m)) return false;
-  return readColumn(impl_->tree, impl_->z_stats, options_, x_m, y_m, floor_z_m, z_m) ==
+  KeySearch search(impl_->tree);
+  return readColumn(impl_->tree, search, impl_->z_stats, options_, x_m, y_m, floor_z_m, z_m) ==
          ColumnState::kGround;
 }
 
@@ -286,6 +527,7 @@ const ElevationDetections& ElevationMapper::detectAhead(const Pose2D& robot_pose
   auto at = [&](int b, int l) -> Sample& {
     return samples[static_cast<std::size_t>(b) * lanes + l];
   };
+  KeySearch search(impl_->tree);
   for (int b = 0; b < bins; ++b) {
     const double along = o.corridor_start_m + (b + 0.5) * bin_m;
     for (int l = 0; l < lanes; ++l) {
@@ -294,7 +536,7 @@ const ElevationDetections& ElevationMapper::detectAhead(const Pose2D& robot_pose
       smp.x_m = robot_pose.x_m + c * along - s * across;
       smp.y_m = robot_pose.y_m + s * along + c * across;
       double z = 0.0;
-      smp.state = readColumn(impl_->tree, impl_->z_stats, o, smp.x_m, smp.y_m, floor_z, z);
+      smp.state = readColumn(impl_->tree, search, impl_->z_stats, o, smp.x_m, smp.y_m, floor_z, z);
       smp.height_m = z - floor_z;
       smp.hole = smp.state == ColumnState::kMissing ||
                  (smp.state == ColumnState::kGround && smp.height_m < -o.hole_depth_m);
@@ -439,59 +681,82 @@ const ElevationDetections& ElevationMapper::detectAhead(const Pose2D& robot_pose
 }
 
 void ElevationMapper::markCritical(double x_m, double y_m) {
-  std::uint64_t key = 0;
-  if (cellKey(x_m, y_m, options_.resolution_m, key)) impl_->critical.insert(key);
+  std::int64_t ix = 0, iy = 0;
+  if (!cellOf(x_m, y_m, options_.resolution_m, ix, iy)) return;
+  auto& cl = impl_->critical;
+  if (!cl.cells.insert(cellKey(ix, iy)).second || !impl_->bitmap_ok) return;
+  if (!cl.covers(ix, iy)) {
+    // Grow the bitmap's box to hold the new cell with a margin, and refill it from the set.
+    const std::int64_t m = CriticalLayer::kMargin;
+    const std::int64_t x0 = cl.w == 0 ? ix - m : std::min(cl.x0, ix - m);
+    const std::int64_t y0 = cl.h == 0 ? iy - m : std::min(cl.y0, iy - m);
+    const std::int64_t x1 = cl.w == 0 ? ix + m : std::max(cl.x0 + cl.w - 1, ix + m);
+    const std::int64_t y1 = cl.h == 0 ? iy + m : std::max(cl.y0 + cl.h - 1, iy + m);
+    if ((x1 - x0 + 1) * (y1 - y0 + 1) > CriticalLayer::kMaxBits) {
+      impl_->bitmap_ok = false;  // marks spread over kilometres: the set answers alone
+      cl.bits.clear();
+      cl.bits.shrink_to_fit();
+      cl.w = cl.h = 0;
+      return;
+    }
+    cl.x0 = x0, cl.y0 = y0, cl.w = x1 - x0 + 1, cl.h = y1 - y0 + 1;
+    cl.bits.assign(static_cast<std::size_t>((cl.w * cl.h + 63) / 64), 0);
+    for (const std::uint64_t k : cl.cells) {
+      cl.set(static_cast<std::int64_t>(k >> 32) - (1LL << 31),
+             static_cast<std::int64_t>(k & 0xffffffffULL) - (1LL << 31));
+    }
+    return;
+  }
+  cl.set(ix, iy);
 }
 
 bool ElevationMapper::isCritical(double x_m, double y_m) const {
-  std::uint64_t key = 0;
-  if (!std::isfinite(x_m) || !std::isfinite(y_m)) return false;
-  return cellKey(x_m, y_m, options_.resolution_m, key) && impl_->critical.count(key) > 0;
+  const auto& cl = impl_->critical;
+  if (cl.cells.empty() || !std::isfinite(x_m) || !std::isfinite(y_m)) return false;
+  std::int64_t ix = 0, iy = 0;
+  if (!cellOf(x_m, y_m, options_.resolution_m, ix, iy)) return false;
+  if (impl_->bitmap_ok) return cl.test(ix, iy);
+  return cl.cells.count(cellKey(ix, iy)) > 0;
 }
 
 std::vector<std::pair<double, double>> ElevationMapper::criticalNear(double x_m, double y_m,
                                                                      double radius_m) const {
   std::vector<std::pair<double, double>> out;
-  if (!std::isfinite(x_m) || !std::isfinite(y_m) || !(radius_m >= 0.0) || impl_->critical.empty()) {
+  const auto& cells = impl_->critical.cells;
+  if (!std::isfinite(x_m) || !std::isfinite(y_m) || !(radius_m >= 0.0) || cells.empty()) {
     return out;
   }
   const double res = options_.resolution_m;
   const double r2 = radius_m * radius_m;
-  auto centre = [res](std::uint64_t key) {
-    const auto ix = static_cast<std::int64_t>(key >> 32) - (1LL << 31);
-    const auto iy = static_cast<std::int64_t>(key & 0xffffffffULL) - (1LL << 31);
-    return std::pair<double, double>{(static_cast<double>(ix) + 0.5) * res,
-                                     (static_cast<double>(iy) + 0.5) * res};
-  };
-  auto consider = [&](std::uint64_t key) {
-    const auto p = centre(key);
+  auto consider = [&](std::int64_t ix, std::int64_t iy) {
+    const std::pair<double, double> p{(static_cast<double>(ix) + 0.5) * res,
+                                      (static_cast<double>(iy) + 0.5) * res};
     const double dx = p.first - x_m, dy = p.second - y_m;
     if (dx * dx + dy * dy <= r2) out.push_back(p);
   };
   const double side = 2.0 * radius_m / res + 2.0;
-  if (std::isfinite(radius_m) && side * side < static_cast<double>(impl_->critical.size())) {
-    const auto x0 = static_cast<std::int64_t>(std::floor((x_m - radius_m) / res));
-    const auto x1 = static_cast<std::int64_t>(std::floor((x_m + radius_m) / res));
-    const auto y0 = static_cast<std::int64_t>(std::floor((y_m - radius_m) / res));
-    const auto y1 = static_cast<std::int64_t>(std::floor((y_m + radius_m) / res));
+  std::int64_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  if (std::isfinite(radius_m) && side * side < static_cast<double>(cells.size()) &&
+      cellOf(x_m - radius_m, y_m - radius_m, res, x0, y0) &&
+      cellOf(x_m + radius_m, y_m + radius_m, res, x1, y1)) {
     for (std::int64_t ix = x0; ix <= x1; ++ix) {
       for (std::int64_t iy = y0; iy <= y1; ++iy) {
-        std::uint64_t key = 0;
-        if (cellKey((static_cast<double>(ix) + 0.5) * res, (static_cast<double>(iy) + 0.5) * res,
-                    res, key) &&
-            impl_->critical.count(key) > 0) {
-          consider(key);
-        }
+        const bool marked = impl_->bitmap_ok ? impl_->critical.test(ix, iy)
+                                             : cells.count(cellKey(ix, iy)) > 0;
+        if (marked) consider(ix, iy);
       }
     }
   } else {
-    for (const std::uint64_t key : impl_->critical) consider(key);
+    for (const std::uint64_t key : cells) {
+      consider(static_cast<std::int64_t>(key >> 32) - (1LL << 31),
+               static_cast<std::int64_t>(key & 0xffffffffULL) - (1LL << 31));
+    }
   }
   std::sort(out.begin(), out.end());
   return out;
 }
 
-std::size_t ElevationMapper::criticalCount() const { return impl_->critical.size(); }
+std::size_t ElevationMapper::criticalCount() const { return impl_->critical.cells.size(); }
 
 std::size_t ElevationMapper::octreeLeafCount() const { return impl_->tree.getNumLeafNodes(); }
 

@@ -66,6 +66,13 @@ struct ElevationMapperOptions {
   double ground_search_depth_m = 1.0;  ///< how far below the floor ground is looked for
   double min_known_lane_fraction = 0.5;  ///< a profile bin needs this share of its lanes known
   int stairs_min_steps = 2;  ///< this many steps in the corridor, same direction → stairs
+  /// Integration throttle: a sweep whose sensor origin moved less than min_travel_m and whose
+  /// heading (the mean horizontal beam direction) turned less than min_turn_rad since the last
+  /// integrated sweep sees the same voxels again and is skipped, at most max_skipped_sweeps
+  /// times in a row (0: every sweep is integrated).
+  double min_travel_m = 0.1;
+  double min_turn_rad = 0.035;  ///< 2°
+  int max_skipped_sweeps = 9;    ///< a standing robot still integrates every 10th sweep
 };
 
 /// The module's switch (Table 2, module "mapper": `elevation_mapper`), set each context cycle.
@@ -103,9 +110,11 @@ class ElevationMapper {
   const ElevationMapperParams& params() const { return params_; }
   const ElevationMapperOptions& options() const { return options_; }
 
-  /// Writes one sweep into the OcTree. Returns false, changing nothing, when disabled. Throws
-  /// ctxsar::InputError naming the point when a coordinate is not finite or outside the
-  /// OcTree's range (about ±3276 m at 0.1 m).
+  /// Writes one sweep into the OcTree. Returns true when it did; false, changing nothing, when
+  /// disabled or when the throttle skipped the sweep (taken from where the last integrated one
+  /// was, see ElevationMapperOptions::min_travel_m): nothing new to read, so detectAhead()
+  /// need not run again. Throws ctxsar::InputError naming the point when a coordinate is not
+  /// finite or outside the OcTree's range (about ±3276 m at 0.1 m).
   bool integrate(const TiltedScanCloud& cloud);
 
   /// Reads the corridor ahead of `robot_pose` (world frame; the floor is taken at

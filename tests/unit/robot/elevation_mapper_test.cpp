@@ -5,6 +5,8 @@
 #include <ctxsar/robot/elevation_mapper.hpp>
 #include <functional>
 #include <limits>
+#include <string>
+#include <utility>
 
 namespace ctxsar::robot {
 namespace {
@@ -69,13 +71,14 @@ struct Drive {
   bool any_small = false, any_big = false, any_hole = false;  // at any pose on the way
 };
 
-// Drives 3 m along the heading, 5 cm per sweep, ending at `end`; integrates and detects after
-// every sweep, as the S loop does.
-Drive drive(ElevationMapper& m, const Ground& ground, const Pose2D& end) {
+// Drives 3 m along the heading, `step_m` per sweep (5 cm: every other sweep is skipped by the
+// default throttle), ending at `end`; integrates and detects after every sweep.
+Drive drive(ElevationMapper& m, const Ground& ground, const Pose2D& end, double step_m = 0.05) {
   Drive d;
   const double c = std::cos(end.yaw_rad), s = std::sin(end.yaw_rad);
-  for (int k = 60; k >= 0; --k) {
-    const Pose2D p{end.x_m - c * 0.05 * k, end.y_m - s * 0.05 * k, end.yaw_rad};
+  const int steps = static_cast<int>(std::lround(3.0 / step_m));
+  for (int k = steps; k >= 0; --k) {
+    const Pose2D p{end.x_m - c * step_m * k, end.y_m - s * step_m * k, end.yaw_rad};
     const TiltedScanCloud cloud = sweep(ground, p);
     m.integrate(cloud);
     const ElevationDetections& e = m.detectAhead(p, cloud.sensor_origin.z_m);
@@ -258,6 +261,87 @@ TEST(ElevationMapper, GroundHeightIsSubVoxel) {
   EXPECT_FALSE(m.groundHeight(5.0, 5.0, 0.0, z));
 }
 
+// The throttle skips sweeps taken from where the last integrated one was; it must not change
+// what is detected. The same drives with every sweep integrated (min_travel_m = 0), with the
+// default throttle at 5 cm and at 2 cm per sweep (4 sweeps of 5 skipped) see the same things.
+TEST(ElevationMapper, ThrottledDrivesDetectWhatUnthrottledOnesDo) {
+  const std::pair<const char*, Ground> courses[] = {
+      {"flat", [](double, double) { return 0.0; }},
+      {"ramp10", ramp(0.4, 10.0)},
+      {"ramp25", ramp(0.4, 25.0)},
+      {"stairs", stairs},
+      {"hole", hole},
+  };
+  for (const auto& [name, ground] : courses) {
+    ElevationMapperOptions every = testOptions(ElevationRayMode::kShortRays);
+    every.min_travel_m = 0.0;
+    every.min_turn_rad = 0.0;
+    ElevationMapper all(every);
+    const Drive ref = drive(all, ground, {0.0, 0.0, 0.0});
+    for (const double step : {0.05, 0.02}) {
+      ElevationMapper m(testOptions(ElevationRayMode::kShortRays));
+      const Drive d = drive(m, ground, {0.0, 0.0, 0.0}, step);
+      SCOPED_TRACE(std::string(name) + " at " + std::to_string(step) + " m per sweep");
+      EXPECT_EQ(d.final.small_ramp, ref.final.small_ramp);
+      EXPECT_EQ(d.final.big_ramp, ref.final.big_ramp);
+      EXPECT_EQ(d.final.hole_ahead, ref.final.hole_ahead);
+      EXPECT_EQ(d.final.stairs, ref.final.stairs);
+      EXPECT_NEAR(d.final.max_slope_deg, ref.final.max_slope_deg, 2.0);
+      EXPECT_NEAR(d.final.max_step_m, ref.final.max_step_m, 0.03);
+      EXPECT_EQ(d.any_hole, ref.any_hole);
+      EXPECT_EQ(m.criticalCount() > 0, all.criticalCount() > 0);
+    }
+  }
+}
+
+TEST(ElevationMapper, ThrottleSkipsSweepsFromTheSameSpotButNotTooMany) {
+  ElevationMapper m(testOptions(ElevationRayMode::kShortRays));
+  const TiltedScanCloud here = sweep(stairs, {0.0, 0.0, 0.0});
+  EXPECT_TRUE(m.integrate(here));
+  const std::size_t leaves = m.octreeLeafCount();
+  // Standing still: skipped (nothing changes), max_skipped_sweeps in a row, then integrated.
+  for (int k = 0; k < m.options().max_skipped_sweeps; ++k) EXPECT_FALSE(m.integrate(here)) << k;
+  EXPECT_EQ(m.octreeLeafCount(), leaves);
+  EXPECT_TRUE(m.integrate(here));
+  // Moving min_travel_m, or turning min_turn_rad, integrates at once.
+  EXPECT_FALSE(m.integrate(sweep(stairs, {0.05, 0.0, 0.0})));
+  EXPECT_TRUE(m.integrate(sweep(stairs, {0.1, 0.0, 0.0})));
+  EXPECT_FALSE(m.integrate(sweep(stairs, {0.1, 0.0, 0.02})));
+  EXPECT_TRUE(m.integrate(sweep(stairs, {0.1, 0.0, 0.04})));
+  // min_travel_m = 0 and min_turn_rad = 0: every sweep.
+  ElevationMapperOptions o = testOptions(ElevationRayMode::kShortRays);
+  o.min_travel_m = 0.0;
+  o.min_turn_rad = 0.0;
+  ElevationMapper every(o);
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(every.integrate(here));
+  // clear() forgets the last sweep too.
+  m.clear();
+  EXPECT_TRUE(m.integrate(here));
+}
+
+// isCritical answers from a bitmap over the marks' box; far-apart marks (a box too big for
+// the bitmap) fall back to the sparse set, with the same answers.
+TEST(ElevationMapper, CriticalQueriesAgreeNearAndFar) {
+  ElevationMapper m(testOptions(ElevationRayMode::kShortRays));
+  drive(m, hole, {0.0, 0.0, 0.0});
+  ASSERT_GT(m.criticalCount(), 0u);
+  const auto cells = m.criticalNear(1.0, 0.0, 10.0);
+  ASSERT_EQ(cells.size(), m.criticalCount());
+  for (const auto& [x, y] : cells) EXPECT_TRUE(m.isCritical(x, y));
+  EXPECT_FALSE(m.isCritical(-1000.0, 0.0));
+  EXPECT_FALSE(m.isCritical(std::nan(""), 0.0));
+  // The same hole 3 km away: the marks now span more than the bitmap may hold.
+  drive(m, [](double x, double y) { return hole(x - 3000.0, y + 3000.0); },
+        {3000.0, -3000.0, 0.0});
+  EXPECT_GT(m.criticalCount(), cells.size());
+  for (const auto& [x, y] : cells) {
+    EXPECT_TRUE(m.isCritical(x, y));
+    EXPECT_TRUE(m.isCritical(x + 3000.0, y - 3000.0)) << x << ", " << y;
+  }
+  EXPECT_FALSE(m.isCritical(1500.0, -1500.0));
+  EXPECT_EQ(m.criticalNear(1.0, 0.0, 10.0), cells);
+}
+
 TEST(ElevationMapper, BadOptionsNameTheField) {
   auto throws_naming = [](ElevationMapperOptions o, const std::string& field) {
     try {
@@ -291,6 +375,12 @@ TEST(ElevationMapper, BadOptionsNameTheField) {
   o = {};
   o.prob_hit = 0.4;
   throws_naming(o, "prob_hit");
+  o = {};
+  o.min_travel_m = -0.1;
+  throws_naming(o, "min_travel_m");
+  o = {};
+  o.max_skipped_sweeps = -1;
+  throws_naming(o, "max_skipped_sweeps");
   EXPECT_NO_THROW(ElevationMapper{ElevationMapperOptions{}});
 }
 
