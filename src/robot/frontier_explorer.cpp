@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/robot/frontier_explorer.hpp>
 #include <limits>
@@ -16,14 +18,68 @@ namespace {
 constexpr std::uint32_t kStraight = 10;
 constexpr std::uint32_t kDiagonal = 14;
 constexpr std::uint32_t kBuckets = kDiagonal + 1;
+static_assert(kBuckets == 15, "FrontierExplorer::buckets_ holds 15 buckets");
 constexpr std::uint32_t kInf = std::numeric_limits<std::uint32_t>::max();
 
-constexpr std::uint8_t kFrontierBit = 1;
-constexpr std::uint8_t kClusteredBit = 2;
-constexpr std::uint8_t kTightBit = 4;  // free but closer than min_clearance_m to an obstacle
+// A window cell's class and marks (FrontierExplorer::cls_), one byte per cell.
+constexpr std::uint8_t kOutside = 0;      // beyond the grid's border
+constexpr std::uint8_t kFreeC = 1;        // 0..50
+constexpr std::uint8_t kUnknownC = 2;     // < 0
+constexpr std::uint8_t kOccupiedC = 4;    // > 50
+constexpr std::uint8_t kTightC = 8;       // within min_clearance_m of an occupied cell
+constexpr std::uint8_t kFrontierC = 32;   // a frontier cell of this cycle
+constexpr std::uint8_t kClusteredC = 64;  // already in a cluster
+static_assert(kOccupiedC << 1 == kTightC);
 
-bool isUnknown(std::int8_t v) { return v < 0; }
-bool isFree(std::int8_t v) { return v >= 0 && v <= 50; }
+std::uint8_t classOf(std::int8_t v) {
+  return v < 0 ? kUnknownC : (v <= 50 ? kFreeC : kOccupiedC);
+}
+
+// Widens [x0, x1] x [y0, y1] to hold every cell of the grid that is not unknown. Reads the grid
+// eight cells at a time (a run of unknown cells is a run of 0xff bytes); values below -1 are
+// unknown too and may widen the box a little, which is harmless.
+void knownBox(const std::int8_t* v, int w, int h, int& x0, int& x1, int& y0, int& y1) {
+  const std::uint64_t all_unknown = ~std::uint64_t{0};
+  for (int y = 0; y < h; ++y) {
+    const std::int8_t* row = v + static_cast<std::size_t>(y) * w;
+    int first = w, last = -1;
+    int x = 0;
+    for (; x + 8 <= w; x += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, row + x, 8);
+      word ^= all_unknown;
+      if (word == 0) continue;
+      if constexpr (std::endian::native == std::endian::little) {
+        first = std::min(first, x + std::countr_zero(word) / 8);
+        last = x + 7 - std::countl_zero(word) / 8;
+      } else {
+        first = std::min(first, x + std::countl_zero(word) / 8);
+        last = x + 7 - std::countr_zero(word) / 8;
+      }
+    }
+    for (; x < w; ++x) {
+      if (row[x] != -1) first = std::min(first, x), last = x;
+    }
+    if (last < 0) continue;
+    y0 = std::min(y0, y), y1 = std::max(y1, y);
+    x0 = std::min(x0, first), x1 = std::max(x1, last);
+  }
+}
+
+// t[i] |= kTightC where o[i] is occupied, for i < count; eight cells per step (o and t do not
+// overlap).
+void dilateRow(std::uint8_t* t, const std::uint8_t* o, int count) {
+  constexpr std::uint64_t kOccupiedBytes = 0x0101010101010101ULL * kOccupiedC;
+  int i = 0;
+  for (; i + 8 <= count; i += 8) {
+    std::uint64_t tw, ow;
+    std::memcpy(&tw, t + i, 8);
+    std::memcpy(&ow, o + i, 8);
+    tw |= (ow & kOccupiedBytes) << 1;  // kOccupiedC << 1 == kTightC: no carry between bytes
+    std::memcpy(t + i, &tw, 8);
+  }
+  for (; i < count; ++i) t[i] |= static_cast<std::uint8_t>((o[i] & kOccupiedC) << 1);
+}
 
 void require(bool ok, const char* field, double value, const char* expected) {
   if (!ok) {
@@ -183,168 +239,175 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
   }
   ExplorationResult out;
 
-  // Scratch: reset only what the previous cycle touched.
-  if (dist_.size() != n) {
-    dist_.assign(n, kInf);
-    mark_.assign(n, 0);
-    touched_.clear();
-  } else {
-    for (const std::uint32_t i : touched_) {
-      dist_[i] = kInf;
-      mark_[i] = 0;
-    }
-    touched_.clear();
-  }
-
   const double fx = std::floor((robot_x_m - g.origin_x_m) / g.resolution_m);
   const double fy = std::floor((robot_y_m - g.origin_y_m) / g.resolution_m);
   const bool on_grid =
       std::isfinite(fx) && std::isfinite(fy) && fx >= 0 && fy >= 0 && fx < g.width && fy < g.height;
+  const int w = g.width, h = g.height;
 
-  std::vector<std::uint32_t> frontier_cells;  // in wavefront order: deterministic
+  // The work is confined to a window: the box of the cells that are not unknown (and the
+  // robot's cell), plus a margin of one cell. Outside the box everything is unknown, so the
+  // wave (which only enters free cells) never leaves it, and every cell the frontier test and
+  // the clearance test read is inside the window. Window cells outside the grid are kOutside:
+  // neither free, nor unknown, nor occupied (the border is not a frontier).
+  std::vector<std::uint32_t>& frontier_cells = frontier_cells_;  // wavefront order, window index
+  frontier_cells.clear();
+  int bx0 = 0, by0 = 0, lw = 0;  // window origin (grid cell of window cell 0) and width
+  const auto toGrid = [&](std::uint32_t li) {
+    return world::Cell{bx0 + static_cast<int>(li % static_cast<std::uint32_t>(lw)),
+                       by0 + static_cast<int>(li / static_cast<std::uint32_t>(lw))};
+  };
   if (on_grid) {
-    const int w = g.width, h = g.height;
-    const auto start =
-        static_cast<std::uint32_t>(static_cast<std::size_t>(fy) * w + static_cast<std::size_t>(fx));
+    const int sx = static_cast<int>(fx), sy = static_cast<int>(fy);
     const std::int8_t* v = map.data.data();
-    // Clearance: mark the free cells within reach of an occupied cell (centre to centre,
-    // min_clearance_m + half a cell, in cells) as tight, by stamping a disc around each
-    // occupied cell.
-    const double reach = (options_.min_clearance_m + 0.5 * g.resolution_m) / g.resolution_m;
-    std::vector<std::pair<int, int>> disc;
-    if (options_.min_clearance_m > 0.0) {
-      const int rc = static_cast<int>(std::ceil(reach));
-      for (int dy = -rc; dy <= rc; ++dy)
-        for (int dx = -rc; dx <= rc; ++dx)
-          if ((dx != 0 || dy != 0) && dx * dx + dy * dy < reach * reach) disc.emplace_back(dx, dy);
+    int kx0 = sx, kx1 = sx, ky0 = sy, ky1 = sy;
+    knownBox(v, w, h, kx0, kx1, ky0, ky1);
+    bx0 = kx0 - 1, by0 = ky0 - 1;
+    lw = kx1 - kx0 + 3;
+    const int lh = ky1 - ky0 + 3;
+    const std::size_t ln = static_cast<std::size_t>(lw) * static_cast<std::size_t>(lh);
+    cls_.assign(ln, kOutside);
+    std::uint8_t* c = cls_.data();
+    for (int ly = 0; ly < lh; ++ly) {
+      const int y = by0 + ly;
+      if (y < 0 || y >= h) continue;
+      const int x0 = std::max(0, bx0), x1 = std::min(w, bx0 + lw);  // grid columns [x0, x1)
+      const std::int8_t* row = v + static_cast<std::size_t>(y) * w;
+      std::uint8_t* out_row = c + static_cast<std::size_t>(ly) * lw - bx0;
+      for (int x = x0; x < x1; ++x) out_row[x] = classOf(row[x]);
     }
-    if (!disc.empty()) {
-      for (std::size_t i = 0; i < n; ++i) {
-        if (isFree(v[i]) || isUnknown(v[i])) continue;
-        const int ox = static_cast<int>(i % w), oy = static_cast<int>(i / w);
-        for (const auto& [dx, dy] : disc) {
-          const int x = ox + dx, y = oy + dy;
-          if (x < 0 || y < 0 || x >= w || y >= h) continue;
-          const std::size_t j = static_cast<std::size_t>(y) * w + x;
-          if ((mark_[j] & kTightBit) || !isFree(v[j])) continue;
-          mark_[j] |= kTightBit;
-          touched_.push_back(static_cast<std::uint32_t>(j));
+    // Clearance: a free cell is tight when an occupied cell lies within reach (centre to
+    // centre, min_clearance_m + half a cell, in cells): the occupied cells dilated by the disc.
+    // Occupied cells are known, hence inside the window, so clipping the shifts to the window
+    // loses none.
+    const double reach = (options_.min_clearance_m + 0.5 * g.resolution_m) / g.resolution_m;
+    if (options_.min_clearance_m > 0.0) {
+      occ_.assign(cls_.begin(), cls_.end());  // the classes before any kTightC is set
+      const std::uint8_t* o = occ_.data();
+      const int rc = static_cast<int>(std::ceil(reach));
+      for (int dy = -rc; dy <= rc; ++dy) {
+        for (int dx = -rc; dx <= rc; ++dx) {
+          if ((dx == 0 && dy == 0) || !(dx * dx + dy * dy < reach * reach)) continue;
+          const int lx0 = std::max(0, -dx), lx1 = std::min(lw, lw - dx);
+          if (lx1 <= lx0) continue;
+          for (int ly = std::max(0, -dy); ly < std::min(lh, lh - dy); ++ly) {
+            const std::size_t row = static_cast<std::size_t>(ly) * lw;
+            dilateRow(c + row + lx0, o + row + static_cast<std::ptrdiff_t>(dy) * lw + dx + lx0,
+                      lx1 - lx0);
+          }
         }
       }
     }
+    dist_.assign(ln, kInf);
+    std::uint32_t* dist = dist_.data();
+
     // Tight cells stay passable while the wave is within this of the start (tenths of a cell).
     const auto escape = static_cast<std::uint32_t>(std::ceil((reach + 1.0) * kStraight));
-    std::array<std::vector<std::uint32_t>, kBuckets> buckets;
-    dist_[start] = 0;
-    touched_.push_back(start);
-    buckets[0].push_back(start);
+    const auto start = static_cast<std::uint32_t>((sy - by0) * lw + (sx - bx0));
+    const auto uw = static_cast<std::uint32_t>(lw);
+    for (auto& b : buckets_) b.clear();
+    dist[start] = 0;
+    buckets_[0].push_back(start);
     std::size_t pending = 1;
     for (std::uint32_t d = 0; pending > 0; ++d) {
-      auto& bucket = buckets[d % kBuckets];
+      auto& bucket = buckets_[d % kBuckets];
+      // Passable: free, and not tight once the wave is beyond the escape distance.
+      const std::uint8_t blocking = d < escape ? 0 : kTightC;
       // Relaxing from distance d only pushes to d + 10 or d + 14, never into this bucket.
       for (std::size_t b = 0; b < bucket.size(); ++b) {
         const std::uint32_t u = bucket[b];
         --pending;
-        if (dist_[u] != d) continue;  // stale entry
+        if (dist[u] != d) continue;  // stale entry
         ++out.cells_visited;
-        const int ux = static_cast<int>(u % w), uy = static_cast<int>(u / w);
-        const bool left = ux > 0, right = ux + 1 < w, down = uy > 0, up = uy + 1 < h;
-        if (u != start || isFree(v[u])) {
-          if ((left && isUnknown(v[u - 1])) || (right && isUnknown(v[u + 1])) ||
-              (down && isUnknown(v[u - w])) || (up && isUnknown(v[u + w]))) {
-            mark_[u] |= kFrontierBit;
-            frontier_cells.push_back(u);
-          }
+        // Every window cell the wave settles has its 8 neighbours in the window: the start
+        // is inside the box, and the wave enters only free cells, which are inside the box.
+        const std::uint8_t cl = c[u - 1], cr = c[u + 1], cd = c[u - uw], cu = c[u + uw];
+        if ((c[u] & kFreeC) && ((cl | cr | cd | cu) & kUnknownC)) {
+          c[u] |= kFrontierC;
+          frontier_cells.push_back(u);
         }
-        const bool escaping = d < escape;
-        auto pass = [&](std::uint32_t c) {
-          return isFree(v[c]) && (escaping || !(mark_[c] & kTightBit));
-        };
-        auto relax = [&](std::uint32_t nb, std::uint32_t cost) {
-          if (!pass(nb)) return;
+        auto relax = [&](std::uint32_t nb, std::uint32_t cost) __attribute__((always_inline)) {
           const std::uint32_t nd = d + cost;
-          if (nd >= dist_[nb]) return;
-          if (dist_[nb] == kInf) touched_.push_back(nb);
-          dist_[nb] = nd;
-          buckets[nd % kBuckets].push_back(nb);
+          if (nd >= dist[nb]) return;
+          dist[nb] = nd;
+          buckets_[nd % kBuckets].push_back(nb);
           ++pending;
         };
-        const bool fl = left && pass(u - 1), fr = right && pass(u + 1);
-        const bool fd = down && pass(u - w), fu = up && pass(u + w);
+        const auto pass = [blocking](std::uint8_t k) { return (k & (kFreeC | blocking)) == kFreeC; };
+        const bool fl = pass(cl), fr = pass(cr), fd = pass(cd), fu = pass(cu);
         if (fl) relax(u - 1, kStraight);
         if (fr) relax(u + 1, kStraight);
-        if (fd) relax(u - w, kStraight);
-        if (fu) relax(u + w, kStraight);
+        if (fd) relax(u - uw, kStraight);
+        if (fu) relax(u + uw, kStraight);
         // Diagonals only between two free orthogonal cells: a Bresenham-drawn diagonal wall
         // is 8-connected, and cutting its corners would leak the wavefront through it.
-        if (fl && fd) relax(u - w - 1, kDiagonal);
-        if (fr && fd) relax(u - w + 1, kDiagonal);
-        if (fl && fu) relax(u + w - 1, kDiagonal);
-        if (fr && fu) relax(u + w + 1, kDiagonal);
+        if (fl && fd && pass(c[u - uw - 1])) relax(u - uw - 1, kDiagonal);
+        if (fr && fd && pass(c[u - uw + 1])) relax(u - uw + 1, kDiagonal);
+        if (fl && fu && pass(c[u + uw - 1])) relax(u + uw - 1, kDiagonal);
+        if (fr && fu && pass(c[u + uw + 1])) relax(u + uw + 1, kDiagonal);
       }
       bucket.clear();
     }
   }
   out.frontier_cells = frontier_cells.size();
 
-  // Clustering: 8-connected components of frontier cells, seeded in wavefront order.
+  // Clustering: 8-connected components of frontier cells, seeded in wavefront order. Frontier
+  // cells are free, so their 8 neighbours are in the window.
   const std::size_t min_cells = static_cast<std::size_t>(
       std::max(1.0, std::ceil(options_.min_frontier_length_m / g.resolution_m - 1e-9)));
   std::vector<Frontier> fresh;
-  std::vector<std::uint32_t> stack, members;
-  const int w = g.width, h = g.height;
+  std::vector<std::uint32_t>& stack = stack_;
+  std::vector<std::uint32_t>& members = members_;
+  std::uint8_t* c = cls_.data();
+  const auto uw = static_cast<std::uint32_t>(lw);
+  const std::uint32_t around[8] = {uw + 1, uw, uw - 1, 1, 1, uw - 1, uw, uw + 1};
   for (const std::uint32_t seed : frontier_cells) {
-    if (mark_[seed] & kClusteredBit) continue;
+    if (c[seed] & kClusteredC) continue;
     members.clear();
     stack.assign(1, seed);
-    mark_[seed] |= kClusteredBit;
+    c[seed] |= kClusteredC;
     while (!stack.empty()) {
       const std::uint32_t u = stack.back();
       stack.pop_back();
       members.push_back(u);
-      const int ux = static_cast<int>(u % w), uy = static_cast<int>(u / w);
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = ux + dx, ny = uy + dy;
-          if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-          const std::uint32_t nb =
-              static_cast<std::uint32_t>(ny) * w + static_cast<std::uint32_t>(nx);
-          if ((mark_[nb] & kFrontierBit) && !(mark_[nb] & kClusteredBit)) {
-            mark_[nb] |= kClusteredBit;
-            stack.push_back(nb);
-          }
+      for (int k = 0; k < 8; ++k) {
+        const std::uint32_t nb = k < 4 ? u - around[k] : u + around[k];
+        if ((c[nb] & (kFrontierC | kClusteredC)) == kFrontierC) {
+          c[nb] |= kClusteredC;
+          stack.push_back(nb);
         }
       }
     }
     if (members.size() < min_cells) continue;
-    std::sort(members.begin(), members.end());  // row-major: independent of the fill order
+    // Row-major (window and grid orders agree): independent of the fill order.
+    std::sort(members.begin(), members.end());
     Frontier f;
     f.size_cells = members.size();
     f.cells.reserve(members.size());
     double sx = 0.0, sy = 0.0;
     for (const std::uint32_t u : members) {
-      const world::Cell c{static_cast<int>(u % w), static_cast<int>(u / w)};
-      f.cells.push_back(c);
-      sx += g.origin_x_m + (c.ix + 0.5) * g.resolution_m;
-      sy += g.origin_y_m + (c.iy + 0.5) * g.resolution_m;
+      const world::Cell cell = toGrid(u);
+      f.cells.push_back(cell);
+      sx += g.origin_x_m + (cell.ix + 0.5) * g.resolution_m;
+      sy += g.origin_y_m + (cell.iy + 0.5) * g.resolution_m;
     }
     f.centroid_x_m = sx / static_cast<double>(members.size());
     f.centroid_y_m = sy / static_cast<double>(members.size());
     double best = std::numeric_limits<double>::infinity();
-    std::uint32_t goal_cell = members.front();
-    for (const std::uint32_t u : members) {
-      const double cx = g.origin_x_m + (static_cast<int>(u % w) + 0.5) * g.resolution_m;
-      const double cy = g.origin_y_m + (static_cast<int>(u / w) + 0.5) * g.resolution_m;
+    std::size_t goal_k = 0;
+    for (std::size_t k = 0; k < f.cells.size(); ++k) {
+      const double cx = g.origin_x_m + (f.cells[k].ix + 0.5) * g.resolution_m;
+      const double cy = g.origin_y_m + (f.cells[k].iy + 0.5) * g.resolution_m;
       const double d2 = (cx - f.centroid_x_m) * (cx - f.centroid_x_m) +
                         (cy - f.centroid_y_m) * (cy - f.centroid_y_m);
       if (d2 < best) {
         best = d2;
-        goal_cell = u;
+        goal_k = k;
       }
     }
-    f.goal_x_m = g.origin_x_m + (static_cast<int>(goal_cell % w) + 0.5) * g.resolution_m;
-    f.goal_y_m = g.origin_y_m + (static_cast<int>(goal_cell / w) + 0.5) * g.resolution_m;
-    f.path_distance_m = dist_[goal_cell] / static_cast<double>(kStraight) * g.resolution_m;
+    f.goal_x_m = g.origin_x_m + (f.cells[goal_k].ix + 0.5) * g.resolution_m;
+    f.goal_y_m = g.origin_y_m + (f.cells[goal_k].iy + 0.5) * g.resolution_m;
+    f.path_distance_m = dist_[members[goal_k]] / static_cast<double>(kStraight) * g.resolution_m;
     // A priori terms averaged over evenly spaced cells of the frontier.
     const std::size_t stride = (members.size() + options_.max_samples_per_frontier - 1) /
                                options_.max_samples_per_frontier;

@@ -5,6 +5,7 @@
 /// frontier by a utility weighted by Table 2's mob_weight, vict_weight and dist_weight
 /// (docs/mapping.md §3 gives the formula).
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <ctxsar/world/apriori_map.hpp>
@@ -164,10 +165,13 @@ class FrontierExplorer {
   std::vector<Disc> blacklist_;
   ExplorationResult result_;
   FrontierId next_id_ = 1;
-  // Scratch reused every cycle (sized to the map): wavefront distance, cell marks.
+  // Scratch reused every cycle, over the window of the known cells (see update()): cell class
+  // and marks, wavefront distance, Dial's bucket queue (15 = diagonal cost + 1), the frontier
+  // cells in wavefront order, the clustering's stack and members.
+  std::vector<std::uint8_t> cls_, occ_;
   std::vector<std::uint32_t> dist_;
-  std::vector<std::uint8_t> mark_;
-  std::vector<std::uint32_t> touched_;
+  std::array<std::vector<std::uint32_t>, 15> buckets_;
+  std::vector<std::uint32_t> frontier_cells_, stack_, members_;
 };
 
 }  // namespace ctxsar::robot

@@ -1,7 +1,10 @@
 // Costs of the mapping S modules on an arena of the paper's scale (docs/mapping.md §4).
-//   BM_FrontierDetection_Full  one explorer cycle on a 250 m x 250 m grid at 0.2 m (and 0.1 m), 30%
-//   known BM_ScanMatch               point-to-line ICP of a 360-beam scan, offset (0.2 m, 0.1 m,
-//   3°) BM_MapperIntegrate         one 360-beam, 20 m scan into a 250 m x 250 m grid at 0.1 m
+//   BM_FrontierDetection_Full     one explorer cycle on a 250 m x 250 m grid at 0.2 m (and 0.1 m),
+//                                 30% known
+//   BM_FrontierDetection_Mission  one explorer cycle on the mission's 1020 x 1020 grid at 0.2 m,
+//                                 5% and 20% known
+//   BM_ScanMatch                  point-to-line ICP of a 360-beam scan, offset (0.2 m, 0.1 m, 3°)
+//   BM_MapperIntegrate            one 360-beam, 20 m scan into a 250 m x 250 m grid at 0.1 m
 // Every world is generated from a fixed seed.
 
 #include <benchmark/benchmark.h>
@@ -116,6 +119,33 @@ BENCHMARK(BM_FrontierDetection_Full)
     ->Arg(20)
     ->Arg(10)
     ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+// The mission's grid (docs/performance.md): the default world's 1020 x 1020 cells at 0.2 m
+// (204 m x 204 m), of which <argument> per cent are known, as after the first minutes (5%: about
+// 2000 m², what seed 1 explored in 900 s) or late in a long mission (20%).
+void BM_FrontierDetection_Mission(benchmark::State& state) {
+  const Arena a = makeArena(204.0, 0.2, static_cast<double>(state.range(0)) / 100.0, 42);
+  ctxsar::robot::FrontierTerms terms;
+  terms.mobility_cost = [](double x, double) { return x < 102.0 ? 0.5 : 0.0; };
+  terms.victim_value = [](double, double y) { return y < 102.0 ? 1.0 : 0.5; };
+  ctxsar::robot::FrontierExplorer explorer({}, terms);
+  explorer.setInvalidator([](const ctxsar::robot::Frontier& f) { return f.size_cells < 4; });
+  std::size_t frontiers = 0, visited = 0;
+  for (auto _ : state) {
+    const auto& r = explorer.update(a.grid, a.robot_x_m, a.robot_y_m);
+    frontiers = r.frontiers.size();
+    visited = r.cells_visited;
+    benchmark::DoNotOptimize(r.goal);
+  }
+  state.counters["frontiers"] = static_cast<double>(frontiers);
+  state.counters["cells_visited"] = static_cast<double>(visited);
+}
+BENCHMARK(BM_FrontierDetection_Mission)
+    ->Arg(5)
+    ->Arg(20)
+    ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 

@@ -6,6 +6,8 @@
 #include <ctxsar/robot/frontier_explorer.hpp>
 #include <ctxsar/robot/occupancy_mapper.hpp>
 #include <limits>
+#include <queue>
+#include <random>
 #include <set>
 #include <string>
 #include <utility>
@@ -402,6 +404,200 @@ TEST(FrontierExplorer, ARobotHuggingAWallStillLeavesIt) {
   const ExplorationResult& r = e.update(g, 0.15, 0.45);
   ASSERT_EQ(r.frontiers.size(), 1u);
   EXPECT_NEAR(r.frontiers[0].goal_x_m, 1.95, 1e-9);
+}
+
+// A plain reference of docs/mapping.md §3 (steps 1-4): a brute-force clearance test, Dijkstra
+// with a priority queue, frontier cells, 8-connected clusters. The explorer's windowed Dial
+// wavefront must find exactly the same frontiers, distances and counts.
+struct RefFrontier {
+  std::vector<std::pair<int, int>> cells;  // sorted (iy, ix): row-major
+  std::pair<int, int> goal;
+  std::uint32_t dist_tenths = 0;
+  bool operator<(const RefFrontier& o) const { return cells < o.cells; }
+};
+struct RefResult {
+  std::vector<RefFrontier> frontiers;  // sorted by cells
+  std::size_t visited = 0, frontier_cells = 0;
+};
+RefResult reference(const OccupancyGrid& map, double rx, double ry, double clearance_m,
+                    double min_length_m) {
+  const auto& g = map.geometry;
+  const int w = g.width, h = g.height;
+  auto at = [&](int x, int y) { return map.data[static_cast<std::size_t>(y) * w + x]; };
+  auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h; };
+  auto free = [&](int x, int y) { return inside(x, y) && at(x, y) >= 0 && at(x, y) <= 50; };
+  auto unknown = [&](int x, int y) { return inside(x, y) && at(x, y) < 0; };
+  const double reach = (clearance_m + 0.5 * g.resolution_m) / g.resolution_m;
+  const int rc = static_cast<int>(std::ceil(reach));
+  auto tight = [&](int x, int y) {
+    if (clearance_m <= 0.0) return false;
+    for (int dy = -rc; dy <= rc; ++dy)
+      for (int dx = -rc; dx <= rc; ++dx)
+        if ((dx != 0 || dy != 0) && dx * dx + dy * dy < reach * reach && inside(x + dx, y + dy) &&
+            at(x + dx, y + dy) > 50)
+          return true;
+    return false;
+  };
+  RefResult out;
+  const int sx = static_cast<int>(std::floor((rx - g.origin_x_m) / g.resolution_m));
+  const int sy = static_cast<int>(std::floor((ry - g.origin_y_m) / g.resolution_m));
+  if (!inside(sx, sy)) return out;
+  const auto escape = static_cast<std::uint32_t>(std::ceil((reach + 1.0) * 10));
+  const std::uint32_t inf = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> dist(static_cast<std::size_t>(w) * h, inf);
+  std::vector<char> done(dist.size(), 0), frontier(dist.size(), 0);
+  using Item = std::pair<std::uint32_t, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  dist[static_cast<std::size_t>(sy) * w + sx] = 0;
+  q.push({0, sy * w + sx});
+  while (!q.empty()) {
+    const auto [d, u] = q.top();
+    q.pop();
+    if (done[u] || d != dist[u]) continue;
+    done[u] = 1;
+    ++out.visited;
+    const int ux = u % w, uy = u / w;
+    if (free(ux, uy) && (unknown(ux - 1, uy) || unknown(ux + 1, uy) || unknown(ux, uy - 1) ||
+                         unknown(ux, uy + 1))) {
+      frontier[u] = 1;
+      ++out.frontier_cells;
+    }
+    auto pass = [&](int x, int y) { return free(x, y) && (d < escape || !tight(x, y)); };
+    auto relax = [&](int x, int y, std::uint32_t cost) {
+      const int v = y * w + x;
+      if (d + cost < dist[v]) {
+        dist[v] = d + cost;
+        q.push({d + cost, v});
+      }
+    };
+    const bool l = pass(ux - 1, uy), r = pass(ux + 1, uy), dn = pass(ux, uy - 1),
+               up = pass(ux, uy + 1);
+    if (l) relax(ux - 1, uy, 10);
+    if (r) relax(ux + 1, uy, 10);
+    if (dn) relax(ux, uy - 1, 10);
+    if (up) relax(ux, uy + 1, 10);
+    if (l && dn && pass(ux - 1, uy - 1)) relax(ux - 1, uy - 1, 14);
+    if (r && dn && pass(ux + 1, uy - 1)) relax(ux + 1, uy - 1, 14);
+    if (l && up && pass(ux - 1, uy + 1)) relax(ux - 1, uy + 1, 14);
+    if (r && up && pass(ux + 1, uy + 1)) relax(ux + 1, uy + 1, 14);
+  }
+  const auto min_cells = static_cast<std::size_t>(
+      std::max(1.0, std::ceil(min_length_m / g.resolution_m - 1e-9)));
+  std::vector<char> seen(dist.size(), 0);
+  for (int i = 0; i < static_cast<int>(dist.size()); ++i) {
+    if (!frontier[i] || seen[i]) continue;
+    RefFrontier f;
+    std::vector<int> stack{i};
+    seen[i] = 1;
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      f.cells.push_back({u / w, u % w});
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = u % w + dx, y = u / w + dy;
+          if (inside(x, y) && frontier[y * w + x] && !seen[y * w + x]) {
+            seen[y * w + x] = 1;
+            stack.push_back(y * w + x);
+          }
+        }
+    }
+    if (f.cells.size() < min_cells) continue;
+    std::sort(f.cells.begin(), f.cells.end());
+    // In metres, summed in row-major order, as the explorer does: ties between cells equally
+    // near the centroid go to the first in row-major order in both.
+    auto mx = [&](int x) { return g.origin_x_m + (x + 0.5) * g.resolution_m; };
+    auto my = [&](int y) { return g.origin_y_m + (y + 0.5) * g.resolution_m; };
+    double cx = 0, cy = 0;
+    for (const auto& [y, x] : f.cells) cx += mx(x), cy += my(y);
+    cx /= static_cast<double>(f.cells.size()), cy /= static_cast<double>(f.cells.size());
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [y, x] : f.cells) {
+      const double d2 = (mx(x) - cx) * (mx(x) - cx) + (my(y) - cy) * (my(y) - cy);
+      if (d2 < best) best = d2, f.goal = {y, x};
+    }
+    f.dist_tenths = dist[static_cast<std::size_t>(f.goal.first) * w + f.goal.second];
+    out.frontiers.push_back(std::move(f));
+  }
+  std::sort(out.frontiers.begin(), out.frontiers.end());
+  return out;
+}
+
+// Random rubble grids with unknown patches, known cells on the grid's border, robots on free,
+// unknown and occupied cells and on the border, at three resolutions (clearance discs of
+// 3 x 3 cells, radius 3, none).
+TEST(FrontierExplorer, MatchesAPlainReferenceOnRandomGrids) {
+  std::mt19937 rng(11);
+  int compared = 0, with_frontiers = 0;
+  for (const double res : {0.2, 0.1, 1.0}) {
+    for (int trial = 0; trial < 40; ++trial) {
+      OccupancyGrid map;
+      map.geometry.width = 30 + static_cast<int>(rng() % 50);
+      map.geometry.height = 20 + static_cast<int>(rng() % 50);
+      map.geometry.resolution_m = res;
+      map.geometry.origin_x_m = -3.0;
+      map.geometry.origin_y_m = 1.5;
+      const int w = map.geometry.width, h = map.geometry.height;
+      map.data.assign(static_cast<std::size_t>(w) * h, OccupancyGrid::kUnknown);
+      // Known: a few rectangles (some touching the border), with rubble and other values.
+      const int rects = 1 + static_cast<int>(rng() % 4);
+      for (int r = 0; r < rects; ++r) {
+        const int x0 = static_cast<int>(rng() % w), y0 = static_cast<int>(rng() % h);
+        const int x1 = std::min(w, x0 + 5 + static_cast<int>(rng() % w)),
+                  y1 = std::min(h, y0 + 5 + static_cast<int>(rng() % h));
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x) {
+            const unsigned k = rng() % 100;
+            map.data[static_cast<std::size_t>(y) * w + x] =
+                k < 8 ? OccupancyGrid::kOccupied
+                      : (k < 10 ? std::int8_t{70} : (k < 12 ? std::int8_t{30} : std::int8_t{0}));
+          }
+      }
+      for (int k = 0; k < w * h / 40; ++k)  // unknown specks and odd negative values
+        map.data[rng() % map.data.size()] = (k % 3 == 0) ? std::int8_t{-7} : OccupancyGrid::kUnknown;
+      for (int probe = 0; probe < 3; ++probe) {
+        // Probe 0 on a free cell, 1 anywhere, 2 on the grid's left border.
+        int sx = probe == 2 ? 0 : static_cast<int>(rng() % w);
+        int sy = static_cast<int>(rng() % h);
+        for (int tries = 0; probe == 0 && tries < 1000; ++tries) {
+          if (map.data[static_cast<std::size_t>(sy) * w + sx] == 0) break;
+          sx = static_cast<int>(rng() % w), sy = static_cast<int>(rng() % h);
+        }
+        const double rx = map.geometry.origin_x_m + (sx + 0.3) * res;
+        const double ry = map.geometry.origin_y_m + (sy + 0.6) * res;
+        FrontierExplorerOptions o;
+        o.min_frontier_length_m = 3.0 * res;
+        FrontierExplorer e(o);
+        const auto& got = e.update(map, rx, ry);
+        const RefResult want = reference(map, rx, ry, o.min_clearance_m, o.min_frontier_length_m);
+        SCOPED_TRACE("res " + std::to_string(res) + " trial " + std::to_string(trial) +
+                     " probe " + std::to_string(probe));
+        EXPECT_EQ(got.cells_visited, want.visited);
+        EXPECT_EQ(got.frontier_cells, want.frontier_cells);
+        std::vector<RefFrontier> mine;
+        for (const Frontier& f : got.frontiers) {
+          RefFrontier m;
+          for (const Cell& c : f.cells) m.cells.push_back({c.iy, c.ix});
+          m.goal = {static_cast<int>(std::lround((f.goal_y_m - 1.5) / res - 0.5)),
+                    static_cast<int>(std::lround((f.goal_x_m + 3.0) / res - 0.5))};
+          m.dist_tenths = static_cast<std::uint32_t>(std::lround(f.path_distance_m / res * 10));
+          EXPECT_TRUE(std::is_sorted(m.cells.begin(), m.cells.end()));
+          mine.push_back(std::move(m));
+        }
+        std::sort(mine.begin(), mine.end());
+        ASSERT_EQ(mine.size(), want.frontiers.size());
+        for (std::size_t i = 0; i < mine.size(); ++i) {
+          EXPECT_EQ(mine[i].cells, want.frontiers[i].cells);
+          EXPECT_EQ(mine[i].goal, want.frontiers[i].goal);
+          EXPECT_EQ(mine[i].dist_tenths, want.frontiers[i].dist_tenths);
+        }
+        ++compared;
+        with_frontiers += !mine.empty();
+      }
+    }
+  }
+  EXPECT_EQ(compared, 360);
+  EXPECT_GT(with_frontiers, 120);  // the comparison is not vacuous
 }
 
 TEST(FrontierExplorer, RobotOffTheGridFindsNothing) {
