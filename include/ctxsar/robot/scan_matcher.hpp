@@ -14,8 +14,8 @@ namespace ctxsar::robot {
 /// Construction-time options; docs/mapping.md gives the rationale of every default.
 struct ScanMatcherOptions {
   int max_iterations = 30;                        ///< Gauss-Newton iterations per match
-  double convergence_translation_m = 1e-4;        ///< stop when an update moves less than this ...
-  double convergence_rotation_rad = 1e-4;         ///< ... and turns less than this
+  double convergence_translation_m = 1e-3;        ///< stop when an update moves less than this ...
+  double convergence_rotation_rad = 1e-3;         ///< ... and turns less than this
   double max_correspondence_distance_m = 0.5;     ///< outlier rejection: farther pairs are dropped
   double final_correspondence_distance_m = 0.15;  ///< the gate shrinks to this once close
   int min_correspondences = 30;                   ///< fewer inliers → not converged
