@@ -120,8 +120,9 @@ void BM_ElevationStep(benchmark::State& state) {
       static_cast<double>(integrated) / static_cast<double>(std::max<std::size_t>(1, calls));
   state.counters["leaves"] = static_cast<double>(m.octreeLeafCount());
   state.counters["critical"] = static_cast<double>(m.criticalCount());
-  state.counters["ramp_steps"] = static_cast<double>(ramps);
-  state.counters["hole_steps"] = static_cast<double>(holes);
+  const double detected = static_cast<double>(std::max<std::size_t>(1, integrated));
+  state.counters["ramp_fraction"] = static_cast<double>(ramps) / detected;
+  state.counters["hole_fraction"] = static_cast<double>(holes) / detected;
 }
 BENCHMARK(BM_ElevationStep)
     ->Arg(5)
