@@ -218,6 +218,7 @@ std::string MissionSummary::toJson() const {
                   {"logging_s", p.logging_s},
                   {"plans", p.plans},
                   {"plans_failed", p.plans_failed},
+                  {"plans_by_status", p.plans_by_status},
                   {"plan_iterations", p.plan_iterations},
                   {"frontier_updates", p.frontier_updates},
                   {"frontiers_timed_out", p.frontiers_timed_out}};
@@ -730,6 +731,10 @@ MissionSummary Mission::run() {
   sum.profile.plans = m.nav->stats().plans;
   sum.profile.plans_failed = m.nav->stats().plans_failed;
   sum.profile.plan_iterations = m.nav->stats().iterations;
+  for (std::size_t i = 0; i < m.nav->stats().by_status.size(); ++i)
+    if (m.nav->stats().by_status[i] > 0)
+      sum.profile.plans_by_status[std::string(
+          robot::toString(static_cast<robot::PlanStatus>(i)))] = m.nav->stats().by_status[i];
   if (!m.opt.out_dir.empty()) {
     changes.close();  // complete before the timeline reads it
     ScopedTimer timer(sum.pictures_s);

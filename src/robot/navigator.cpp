@@ -225,6 +225,7 @@ bool Navigator::tryPlan(const Pose2D& pose, const world::OccupancyGrid& map,
     ++stats_.plans;
     stats_.iterations += result.iterations;
     if (result.status != PlanStatus::Solved) ++stats_.plans_failed;
+    ++stats_.by_status.at(static_cast<std::size_t>(result.status));
     if (result.status == PlanStatus::Solved) {
       std::vector<Waypoint> path = std::move(result.path);
       const bool moved_start = starts[i].x_m != pose.x_m || starts[i].y_m != pose.y_m;

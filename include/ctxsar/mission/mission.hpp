@@ -66,6 +66,7 @@ struct MissionProfile {
   double logging_s = 0.0;       ///< snapshots.jsonl and decisions.jsonl
   std::size_t plans = 0;        ///< planner calls (Navigator::stats)
   std::size_t plans_failed = 0;
+  std::map<std::string, std::size_t> plans_by_status;  ///< "no_path_found": n, ... (non-zero)
   std::uint64_t plan_iterations = 0;
   std::size_t frontier_updates = 0;
   std::size_t frontiers_timed_out = 0;  ///< frontier goals given up for lack of progress

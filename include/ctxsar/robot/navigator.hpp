@@ -5,6 +5,7 @@
 /// within MAX_SPEED and MAX_JOG, and reports stalls and planning failures as typed statuses. It
 /// knows nothing about Prolog or rules: its parameters arrive as numbers and enums.
 
+#include <array>
 #include <cstdint>
 #include <ctxsar/robot/laser_scan.hpp>  // Pose2D
 #include <ctxsar/robot/ompl_planner.hpp>
@@ -99,6 +100,8 @@ struct NavigatorStats {
   std::size_t plans = 0;         ///< planner calls
   std::size_t plans_failed = 0;  ///< calls that found no path
   std::uint64_t iterations = 0;  ///< planner iterations, summed
+  /// Calls per PlanStatus, indexed by the enum's value (Solved first).
+  std::array<std::size_t, 6> by_status{};
 };
 
 /// Owned and stepped by the S loop's thread; the const getters may be called concurrently with
