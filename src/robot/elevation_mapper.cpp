@@ -1,3 +1,4 @@
+#include <octomap/OcTree.h>
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -5,7 +6,6 @@
 #include <cstdint>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/robot/elevation_mapper.hpp>
-#include <octomap/OcTree.h>
 #include <string>
 #include <unordered_set>
 
@@ -52,8 +52,7 @@ constexpr int kStepSpanBins = 2;  // a step is looked for as the height change o
 
 // An OcTreeKey packed into 48 bits (x, y, z: 16 bits each).
 std::uint64_t pack(const octomap::OcTreeKey& k) {
-  return (static_cast<std::uint64_t>(k[0]) << 32) | (static_cast<std::uint64_t>(k[1]) << 16) |
-         k[2];
+  return (static_cast<std::uint64_t>(k[0]) << 32) | (static_cast<std::uint64_t>(k[1]) << 16) | k[2];
 }
 octomap::OcTreeKey unpack(std::uint64_t p) {
   return octomap::OcTreeKey(static_cast<octomap::key_type>(p >> 32),
@@ -113,8 +112,8 @@ class KeySearch {
     constexpr int kDepth = 16;  // octomap::OcTree's tree_depth
     int from = 0;               // the depth from which the path must be walked again
     if (have_last_) {
-      const unsigned diff = static_cast<unsigned>((key[0] ^ last_[0]) | (key[1] ^ last_[1]) |
-                                                  (key[2] ^ last_[2]));
+      const unsigned diff =
+          static_cast<unsigned>((key[0] ^ last_[0]) | (key[1] ^ last_[1]) | (key[2] ^ last_[2]));
       // The node at depth d is fixed by key bits 15 .. 16 - d: with the highest differing bit
       // b, the nodes down to depth 15 - b are shared.
       from = diff == 0 ? valid_ : std::min(valid_, kDepth - static_cast<int>(std::bit_width(diff)));
@@ -167,9 +166,7 @@ class KeySet {
       order_.push_back(key);
     }
   }
-  bool contains(std::uint64_t key) const {
-    return !slots_.empty() && slots_[slot(key)] == key;
-  }
+  bool contains(std::uint64_t key) const { return !slots_.empty() && slots_[slot(key)] == key; }
   const std::vector<std::uint64_t>& inOrder() const { return order_; }
 
  private:
@@ -190,8 +187,8 @@ class KeySet {
     }
   }
   std::vector<std::uint64_t> slots_;
-  std::vector<std::size_t> used_;      // the slots holding a key
-  std::vector<std::uint64_t> order_;   // the keys in insertion order
+  std::vector<std::size_t> used_;     // the slots holding a key
+  std::vector<std::uint64_t> order_;  // the keys in insertion order
 };
 
 // The critical cells: the sparse set (the truth, for counts and wide queries) and a bitmap over
@@ -199,7 +196,7 @@ class KeySet {
 struct CriticalLayer {
   std::unordered_set<std::uint64_t> cells;
   std::int64_t x0 = 0, y0 = 0, w = 0, h = 0;  // the bitmap's box, in cells
-  std::vector<std::uint64_t> bits;          // row-major, w * h bits
+  std::vector<std::uint64_t> bits;            // row-major, w * h bits
   static constexpr std::int64_t kMargin = 256;
   static constexpr std::int64_t kMaxBits = std::int64_t{1} << 28;  // 32 MB; beyond, the set
 
@@ -264,13 +261,13 @@ ElevationMapper::ElevationMapper(ElevationMapperOptions options) : options_(opti
   auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
   require(pos(o.resolution_m) && o.resolution_m >= 0.01 && o.resolution_m <= 1.0, "resolution_m",
           o.resolution_m, "in [0.01, 1]");
-  require(o.ray_mode == ElevationRayMode::kEndpointsOnly ||
-              o.ray_mode == ElevationRayMode::kShortRays,
-          "ray_mode", static_cast<double>(o.ray_mode), "kEndpointsOnly or kShortRays");
+  require(
+      o.ray_mode == ElevationRayMode::kEndpointsOnly || o.ray_mode == ElevationRayMode::kShortRays,
+      "ray_mode", static_cast<double>(o.ray_mode), "kEndpointsOnly or kShortRays");
   require(pos(o.short_ray_m) && o.short_ray_m <= 100.0, "short_ray_m", o.short_ray_m,
           "in (0, 100]");
-  require(std::isfinite(o.prob_hit) && o.prob_hit > 0.5 && o.prob_hit < 1.0, "prob_hit",
-          o.prob_hit, "in (0.5, 1)");
+  require(std::isfinite(o.prob_hit) && o.prob_hit > 0.5 && o.prob_hit < 1.0, "prob_hit", o.prob_hit,
+          "in (0.5, 1)");
   require(std::isfinite(o.prob_miss) && o.prob_miss > 0.0 && o.prob_miss < 0.5, "prob_miss",
           o.prob_miss, "in (0, 0.5)");
   require(pos(o.sensor_height_m), "sensor_height_m", o.sensor_height_m, "a finite value > 0");
@@ -293,8 +290,8 @@ ElevationMapper::ElevationMapper(ElevationMapperOptions options) : options_(opti
               o.big_ramp_slope_deg < 90.0,
           "big_ramp_slope_deg", o.big_ramp_slope_deg, "in (small_ramp_slope_deg, 90)");
   require(pos(o.step_small_m), "step_small_m", o.step_small_m, "a finite value > 0");
-  require(std::isfinite(o.step_big_m) && o.step_big_m > o.step_small_m, "step_big_m",
-          o.step_big_m, "a finite value > step_small_m");
+  require(std::isfinite(o.step_big_m) && o.step_big_m > o.step_small_m, "step_big_m", o.step_big_m,
+          "a finite value > step_small_m");
   require(std::isfinite(o.step_max_width_m) && o.step_max_width_m >= o.resolution_m,
           "step_max_width_m", o.step_max_width_m, "a finite value >= resolution_m");
   require(pos(o.hole_depth_m), "hole_depth_m", o.hole_depth_m, "a finite value > 0");
@@ -328,8 +325,8 @@ bool ElevationMapper::integrate(const TiltedScanCloud& cloud) {
   auto& t = impl_->tree;
   const auto bad = [](const char* what, std::size_t i, const Point3& p, const char* why) {
     return InputError("", 0,
-                      std::string("TiltedScanCloud.") + what + "[" + std::to_string(i) +
-                          "] = (" + std::to_string(p.x_m) + ", " + std::to_string(p.y_m) + ", " +
+                      std::string("TiltedScanCloud.") + what + "[" + std::to_string(i) + "] = (" +
+                          std::to_string(p.x_m) + ", " + std::to_string(p.y_m) + ", " +
                           std::to_string(p.z_m) + "): " + why);
   };
   octomap::OcTreeKey key;
@@ -448,7 +445,6 @@ bool ElevationMapper::integrate(const TiltedScanCloud& cloud) {
   }
   return true;
 }
-
 
 namespace {
 
@@ -601,9 +597,8 @@ const ElevationDetections& ElevationMapper::detectAhead(const Pose2D& robot_pose
   std::vector<StepRun> runs;
   const int max_run = std::max(1, static_cast<int>(std::lround(o.step_max_width_m / bin_m)));
   for (int i = 0; i + kStepSpanBins < bins;) {
-    const double d = known(i) && known(i + kStepSpanBins)
-                         ? profile[i + kStepSpanBins] - profile[i]
-                         : 0.0;
+    const double d =
+        known(i) && known(i + kStepSpanBins) ? profile[i + kStepSpanBins] - profile[i] : 0.0;
     if (std::fabs(d) < o.step_small_m) {
       ++i;
       continue;
@@ -616,13 +611,11 @@ const ElevationDetections& ElevationMapper::detectAhead(const Pose2D& robot_pose
       run.last = j;
     }
     run.height_m = profile[run.last + kStepSpanBins] - profile[run.first];
-    const bool flat_before =
-        known(run.first + 1) &&
-        std::fabs(profile[run.first + 1] - profile[run.first]) < o.step_small_m;
-    const bool flat_after =
-        known(run.last + kStepSpanBins - 1) &&
-        std::fabs(profile[run.last + kStepSpanBins] - profile[run.last + kStepSpanBins - 1]) <
-            o.step_small_m;
+    const bool flat_before = known(run.first + 1) && std::fabs(profile[run.first + 1] -
+                                                               profile[run.first]) < o.step_small_m;
+    const bool flat_after = known(run.last + kStepSpanBins - 1) &&
+                            std::fabs(profile[run.last + kStepSpanBins] -
+                                      profile[run.last + kStepSpanBins - 1]) < o.step_small_m;
     run.accepted = run.last - run.first + 1 <= max_run && flat_before && flat_after;
     runs.push_back(run);
     i = j;
@@ -675,8 +668,8 @@ const ElevationDetections& ElevationMapper::detectAhead(const Pose2D& robot_pose
   // 7. Classify: small_ramp only when nothing big is ahead.
   const double slope = detections_.max_slope_deg, step = detections_.max_step_m;
   detections_.big_ramp = slope >= o.big_ramp_slope_deg || step >= o.step_big_m - eps;
-  detections_.small_ramp = !detections_.big_ramp && (slope >= o.small_ramp_slope_deg ||
-                                                     step >= o.step_small_m - eps);
+  detections_.small_ramp =
+      !detections_.big_ramp && (slope >= o.small_ramp_slope_deg || step >= o.step_small_m - eps);
   return detections_;
 }
 
@@ -741,8 +734,8 @@ std::vector<std::pair<double, double>> ElevationMapper::criticalNear(double x_m,
       cellOf(x_m + radius_m, y_m + radius_m, res, x1, y1)) {
     for (std::int64_t ix = x0; ix <= x1; ++ix) {
       for (std::int64_t iy = y0; iy <= y1; ++iy) {
-        const bool marked = impl_->bitmap_ok ? impl_->critical.test(ix, iy)
-                                             : cells.count(cellKey(ix, iy)) > 0;
+        const bool marked =
+            impl_->bitmap_ok ? impl_->critical.test(ix, iy) : cells.count(cellKey(ix, iy)) > 0;
         if (marked) consider(ix, iy);
       }
     }

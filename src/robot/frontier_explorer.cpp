@@ -31,9 +31,7 @@ constexpr std::uint8_t kFrontierC = 32;   // a frontier cell of this cycle
 constexpr std::uint8_t kClusteredC = 64;  // already in a cluster
 static_assert(kOccupiedC << 1 == kTightC);
 
-std::uint8_t classOf(std::int8_t v) {
-  return v < 0 ? kUnknownC : (v <= 50 ? kFreeC : kOccupiedC);
-}
+std::uint8_t classOf(std::int8_t v) { return v < 0 ? kUnknownC : (v <= 50 ? kFreeC : kOccupiedC); }
 
 // Widens [x0, x1] x [y0, y1] to hold every cell of the grid that is not unknown. Reads the grid
 // eight cells at a time (a run of unknown cells is a run of 0xff bytes); values below -1 are
@@ -333,7 +331,9 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
           buckets_[nd % kBuckets].push_back(nb);
           ++pending;
         };
-        const auto pass = [blocking](std::uint8_t k) { return (k & (kFreeC | blocking)) == kFreeC; };
+        const auto pass = [blocking](std::uint8_t k) {
+          return (k & (kFreeC | blocking)) == kFreeC;
+        };
         const bool fl = pass(cl), fr = pass(cr), fd = pass(cd), fu = pass(cu);
         if (fl) relax(u - 1, kStraight);
         if (fr) relax(u + 1, kStraight);

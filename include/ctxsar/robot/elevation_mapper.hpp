@@ -28,7 +28,7 @@ struct Point3 {
 
 /// One sweep of the tilted laser, already transformed into the world frame by the robot.
 struct TiltedScanCloud {
-  Point3 sensor_origin;  ///< where the laser was (world frame) when the sweep was taken
+  Point3 sensor_origin;      ///< where the laser was (world frame) when the sweep was taken
   std::vector<Point3> hits;  ///< beam returns (world frame): occupied endpoints
   /// For beams with no return: the point at max range along the beam (world frame). Used only
   /// to clear free space (a point at max range must never be marked occupied: NOTES-deps.md).
@@ -45,25 +45,25 @@ enum class ElevationRayMode {
 struct ElevationMapperOptions {
   double resolution_m = 0.1;  ///< OcTree voxel edge, also the critical layer's cell size
   ElevationRayMode ray_mode = ElevationRayMode::kShortRays;
-  double short_ray_m = 1.5;      ///< kShortRays: length of the cleared tail of each beam
-  double prob_hit = 0.7;         ///< OcTree hit probability, in (0.5, 1)
-  double prob_miss = 0.4;        ///< OcTree miss probability, in (0, 0.5)
-  double sensor_height_m = 0.5;  ///< laser height above the floor the robot stands on
+  double short_ray_m = 1.5;            ///< kShortRays: length of the cleared tail of each beam
+  double prob_hit = 0.7;               ///< OcTree hit probability, in (0.5, 1)
+  double prob_miss = 0.4;              ///< OcTree miss probability, in (0, 0.5)
+  double sensor_height_m = 0.5;        ///< laser height above the floor the robot stands on
   double corridor_start_m = 0.0;       ///< corridor starts this far ahead of the robot's centre
   double lookahead_m = 2.0;            ///< corridor ends this far ahead of the robot's centre
   double corridor_half_width_m = 0.4;  ///< half the corridor's width (about the robot's)
   double slope_window_m = 0.6;         ///< length over which a slope is fitted
   double small_ramp_slope_deg = 5.0;   ///< slope >= this → small ramp
   double big_ramp_slope_deg = 15.0;    ///< slope >= this → big ramp
-  double step_small_m = 0.05;  ///< height change within step_max_width_m >= this → a step
-  double step_big_m = 0.15;    ///< step >= this → big ramp (smaller steps → small ramp)
-  double step_max_width_m = 0.3;  ///< a rise spread over more than this is a slope, not a step
-  double hole_depth_m = 0.2;      ///< ground this far below the floor is a hole
-  double hole_min_size_m = 0.3;   ///< a hole must span this along and across (a wheel)
+  double step_small_m = 0.05;          ///< height change within step_max_width_m >= this → a step
+  double step_big_m = 0.15;            ///< step >= this → big ramp (smaller steps → small ramp)
+  double step_max_width_m = 0.3;       ///< a rise spread over more than this is a slope, not a step
+  double hole_depth_m = 0.2;           ///< ground this far below the floor is a hole
+  double hole_min_size_m = 0.3;        ///< a hole must span this along and across (a wheel)
   /// A column with no ground but free space seen this far below the floor is missing ground.
   double hole_free_margin_m = 0.1;
-  double max_ground_rise_m = 0.6;      ///< occupied voxels higher above the floor are not ground
-  double ground_search_depth_m = 1.0;  ///< how far below the floor ground is looked for
+  double max_ground_rise_m = 0.6;        ///< occupied voxels higher above the floor are not ground
+  double ground_search_depth_m = 1.0;    ///< how far below the floor ground is looked for
   double min_known_lane_fraction = 0.5;  ///< a profile bin needs this share of its lanes known
   int stairs_min_steps = 2;  ///< this many steps in the corridor, same direction → stairs
   /// Integration throttle: a sweep whose sensor origin moved less than min_travel_m and whose
@@ -72,7 +72,7 @@ struct ElevationMapperOptions {
   /// times in a row (0: every sweep is integrated).
   double min_travel_m = 0.1;
   double min_turn_rad = 0.035;  ///< 2°
-  int max_skipped_sweeps = 9;    ///< a standing robot still integrates every 10th sweep
+  int max_skipped_sweeps = 9;   ///< a standing robot still integrates every 10th sweep
 };
 
 /// The module's switch (Table 2, module "mapper": `elevation_mapper`), set each context cycle.
@@ -86,10 +86,10 @@ struct ElevationDetections {
   bool small_ramp = false;
   bool big_ramp = false;
   bool hole_ahead = false;
-  bool stairs = false;          ///< repeated steps (also big or small ramp by their height)
-  double max_slope_deg = 0.0;   ///< steepest fitted slope, degrees (up or down)
-  double max_step_m = 0.0;      ///< largest step, metres (up or down)
-  std::size_t known_bins = 0;   ///< profile bins along the corridor with a ground height
+  bool stairs = false;         ///< repeated steps (also big or small ramp by their height)
+  double max_slope_deg = 0.0;  ///< steepest fitted slope, degrees (up or down)
+  double max_step_m = 0.0;     ///< largest step, metres (up or down)
+  std::size_t known_bins = 0;  ///< profile bins along the corridor with a ground height
   friend bool operator==(const ElevationDetections&, const ElevationDetections&) = default;
 };
 

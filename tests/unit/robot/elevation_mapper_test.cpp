@@ -67,7 +67,7 @@ ElevationMapperOptions testOptions(ElevationRayMode mode) {
 }
 
 struct Drive {
-  ElevationDetections final;     // at the last pose
+  ElevationDetections final;                                  // at the last pose
   bool any_small = false, any_big = false, any_hole = false;  // at any pose on the way
 };
 
@@ -96,14 +96,10 @@ Ground ramp(double start_x, double deg) {
 }
 
 // Three 0.17 m steps (0.3 m treads), edges at x = 0.4, 0.7, 1.0.
-double stairs(double x, double) {
-  return 0.17 * ((x >= 0.4) + (x >= 0.7) + (x >= 1.0));
-}
+double stairs(double x, double) { return 0.17 * ((x >= 0.4) + (x >= 0.7) + (x >= 1.0)); }
 
 // A 1 m x 1 m hole, 0.5 m deep, from x = 0.5 to 1.5 and y = -0.5 to 0.5.
-double hole(double x, double y) {
-  return (x >= 0.5 && x < 1.5 && std::fabs(y) < 0.5) ? -0.5 : 0.0;
-}
+double hole(double x, double y) { return (x >= 0.5 && x < 1.5 && std::fabs(y) < 0.5) ? -0.5 : 0.0; }
 
 class ElevationMapperModes : public ::testing::TestWithParam<ElevationRayMode> {};
 
@@ -208,7 +204,7 @@ INSTANTIATE_TEST_SUITE_P(RayModes, ElevationMapperModes,
                                            ElevationRayMode::kEndpointsOnly),
                          [](const auto& mode_info) {
                            return mode_info.param == ElevationRayMode::kShortRays ? "ShortRays"
-                                                                             : "EndpointsOnly";
+                                                                                  : "EndpointsOnly";
                          });
 
 // A hole whose bottom the laser never reaches (a 25° beam falls 0.47 m over its 1 m) is seen
@@ -235,9 +231,8 @@ TEST(ElevationMapper, HoleAheadIsDetectedAndCriticalInsideOnly) {
 TEST(ElevationMapper, CrackNarrowerThanAWheelIsNotAHole) {
   // 0.15 m along the heading: a wheel (hole_min_size_m = 0.3) rolls over it.
   ElevationMapper m(testOptions(ElevationRayMode::kShortRays));
-  const Drive d = drive(
-      m, [](double x, double) { return (x >= 0.8 && x < 0.95) ? -0.5 : 0.0; },
-      {0.0, 0.0, 0.0});
+  const Drive d = drive(m, [](double x, double) { return (x >= 0.8 && x < 0.95) ? -0.5 : 0.0; },
+                        {0.0, 0.0, 0.0});
   EXPECT_FALSE(d.any_hole);
   EXPECT_EQ(m.criticalCount(), 0u);
 }
@@ -331,8 +326,7 @@ TEST(ElevationMapper, CriticalQueriesAgreeNearAndFar) {
   EXPECT_FALSE(m.isCritical(-1000.0, 0.0));
   EXPECT_FALSE(m.isCritical(std::nan(""), 0.0));
   // The same hole 3 km away: the marks now span more than the bitmap may hold.
-  drive(m, [](double x, double y) { return hole(x - 3000.0, y + 3000.0); },
-        {3000.0, -3000.0, 0.0});
+  drive(m, [](double x, double y) { return hole(x - 3000.0, y + 3000.0); }, {3000.0, -3000.0, 0.0});
   EXPECT_GT(m.criticalCount(), cells.size());
   for (const auto& [x, y] : cells) {
     EXPECT_TRUE(m.isCritical(x, y));

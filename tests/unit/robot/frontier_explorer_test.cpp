@@ -481,8 +481,8 @@ RefResult reference(const OccupancyGrid& map, double rx, double ry, double clear
     if (l && up && pass(ux - 1, uy + 1)) relax(ux - 1, uy + 1, 14);
     if (r && up && pass(ux + 1, uy + 1)) relax(ux + 1, uy + 1, 14);
   }
-  const auto min_cells = static_cast<std::size_t>(
-      std::max(1.0, std::ceil(min_length_m / g.resolution_m - 1e-9)));
+  const auto min_cells =
+      static_cast<std::size_t>(std::max(1.0, std::ceil(min_length_m / g.resolution_m - 1e-9)));
   std::vector<char> seen(dist.size(), 0);
   for (int i = 0; i < static_cast<int>(dist.size()); ++i) {
     if (!frontier[i] || seen[i]) continue;
@@ -554,7 +554,8 @@ TEST(FrontierExplorer, MatchesAPlainReferenceOnRandomGrids) {
           }
       }
       for (int k = 0; k < w * h / 40; ++k)  // unknown specks and odd negative values
-        map.data[rng() % map.data.size()] = (k % 3 == 0) ? std::int8_t{-7} : OccupancyGrid::kUnknown;
+        map.data[rng() % map.data.size()] =
+            (k % 3 == 0) ? std::int8_t{-7} : OccupancyGrid::kUnknown;
       for (int probe = 0; probe < 3; ++probe) {
         // Probe 0 on a free cell, 1 anywhere, 2 on the grid's left border.
         int sx = probe == 2 ? 0 : static_cast<int>(rng() % w);
@@ -570,8 +571,8 @@ TEST(FrontierExplorer, MatchesAPlainReferenceOnRandomGrids) {
         FrontierExplorer e(o);
         const auto& got = e.update(map, rx, ry);
         const RefResult want = reference(map, rx, ry, o.min_clearance_m, o.min_frontier_length_m);
-        SCOPED_TRACE("res " + std::to_string(res) + " trial " + std::to_string(trial) +
-                     " probe " + std::to_string(probe));
+        SCOPED_TRACE("res " + std::to_string(res) + " trial " + std::to_string(trial) + " probe " +
+                     std::to_string(probe));
         EXPECT_EQ(got.cells_visited, want.visited);
         EXPECT_EQ(got.frontier_cells, want.frontier_cells);
         std::vector<RefFrontier> mine;
