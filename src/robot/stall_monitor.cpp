@@ -19,6 +19,7 @@ void StallMonitorOptions::validate() const {
   requirePositive(progress_distance_m, "progress_distance_m");
   requirePositive(progress_angle_rad, "progress_angle_rad");
   requirePositive(escape_distance_m, "escape_distance_m");
+  requirePositive(idle_release_s, "idle_release_s");
   requirePositive(min_commanded_speed_mps, "min_commanded_speed_mps");
   requirePositive(min_commanded_jog_radps, "min_commanded_jog_radps");
 }
@@ -29,6 +30,7 @@ void StallMonitor::reset() {
   anchor_.reset();
   last_t_.reset();
   without_progress_s_ = 0.0;
+  idle_s_ = 0.0;
   stalled_ = false;
   stall_count_ = 0;
   last_stall_s_.reset();
@@ -60,8 +62,14 @@ bool StallMonitor::update(const Pose2D& pose, double t_s, const VelocityCommand&
   if (!anchor_ || !moving_commanded) {
     anchor_ = pose;
     without_progress_s_ = 0.0;
+    if (stalled_ && anchor_ && (idle_s_ += dt) >= options_.idle_release_s) {
+      stalled_ = false;
+      last_escape_s_ = t_s;
+      idle_s_ = 0.0;
+    }
     return stalled_;
   }
+  idle_s_ = 0.0;
   const bool progressed = std::hypot(pose.x_m - anchor_->x_m, pose.y_m - anchor_->y_m) >=
                               options_.progress_distance_m ||
                           std::abs(std::remainder(pose.yaw_rad - anchor_->yaw_rad, 2.0 * M_PI)) >=
@@ -74,6 +82,7 @@ bool StallMonitor::update(const Pose2D& pose, double t_s, const VelocityCommand&
   without_progress_s_ += dt;
   if (!stalled_ && without_progress_s_ >= options_.stall_timeout_s) {
     stalled_ = true;
+    idle_s_ = 0.0;
     ++stall_count_;
     last_stall_s_ = t_s;
     stall_pose_ = pose;

@@ -20,6 +20,12 @@ struct StallMonitorOptions {
   double progress_angle_rad = 0.3;
   /// A stall ends once the robot is this far from where the stall was declared.
   double escape_distance_m = 0.3;
+  /// A stall also ends after this long without commanded motion: a robot that no longer tries
+  /// to move is not stalled. Without it a stall could never end once nothing drives the robot
+  /// (context.pl turns exploration off while stalled; with no goal left the robot stood still,
+  /// "stalled", for the rest of a measured mission). If it is still stuck, the next attempt to
+  /// move declares a new stall after stall_timeout_s.
+  double idle_release_s = 5.0;
   /// A command is "motion" when |v| or |ω| reaches these.
   double min_commanded_speed_mps = 0.02;
   double min_commanded_jog_radps = 0.05;
@@ -42,7 +48,8 @@ class StallMonitor {
   bool stalled() const { return stalled_; }
   /// Time the current (or last) stall was declared.
   std::optional<double> lastStallTime_s() const { return last_stall_s_; }
-  /// Time the last stall ended by escaping.
+  /// Time the last stall ended: by escaping, or released after idle_release_s without commanded
+  /// motion.
   std::optional<double> lastEscapeTime_s() const { return last_escape_s_; }
   /// Stalls declared since construction or reset().
   int stallCount() const { return stall_count_; }
@@ -58,6 +65,7 @@ class StallMonitor {
   std::optional<Pose2D> anchor_;  ///< pose at the last progress
   std::optional<double> last_t_;
   double without_progress_s_ = 0.0;
+  double idle_s_ = 0.0;  ///< seconds without commanded motion, while stalled
   bool stalled_ = false;
   int stall_count_ = 0;
   std::optional<double> last_stall_s_, last_escape_s_;

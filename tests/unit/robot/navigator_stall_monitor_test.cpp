@@ -58,6 +58,21 @@ TEST(StallMonitor, EscapeEndsTheStallAndItCanStallAgain) {
   EXPECT_EQ(m.stallCount(), 0);
 }
 
+TEST(StallMonitor, AStallEndsWhenNothingTriesToMoveTheRobotAndComesBackIfItIsStillStuck) {
+  StallMonitor m;  // 3 s timeout, 5 s idle release
+  for (int k = 0; k <= 30; ++k) m.update({0.0, 0.0, 0.0}, k * 0.1, kForward);
+  ASSERT_TRUE(m.stalled());
+  // Nothing commands motion (no goal): still stalled at 4.9 s idle, released at 5 s.
+  for (int k = 31; k <= 79; ++k) EXPECT_TRUE(m.update({0.0, 0.0, 0.0}, k * 0.1, kStop)) << k;
+  EXPECT_FALSE(m.update({0.0, 0.0, 0.0}, 8.0, kStop));
+  EXPECT_DOUBLE_EQ(*m.lastEscapeTime_s(), 8.0);
+  // Driving again without progress: a new stall after the timeout.
+  bool stalled = false;
+  for (int k = 81; k <= 111; ++k) stalled = m.update({0.0, 0.0, 0.0}, k * 0.1, kForward);
+  EXPECT_TRUE(stalled);
+  EXPECT_EQ(m.stallCount(), 2);
+}
+
 TEST(StallMonitor, RejectsNonsense) {
   StallMonitorOptions o;
   o.stall_timeout_s = -1.0;
