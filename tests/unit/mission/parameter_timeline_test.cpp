@@ -1,6 +1,4 @@
 // The parameter timeline: decisions.jsonl read back into lanes, drawn into a real PNG.
-#include <cairo.h>
-
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/mission/parameter_timeline.hpp>
 
@@ -13,6 +11,7 @@
 #include <string>
 
 #include "support/expect_error.hpp"
+#include "support/png_image.hpp"
 
 using namespace ctxsar;
 using mission::ParameterTimeline;
@@ -21,31 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Png {
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface{nullptr,
-                                                                             cairo_surface_destroy};
-  int width = 0;
-  int height = 0;
-  std::uint32_t at(int x, int y) const {
-    const unsigned char* data = cairo_image_surface_get_data(surface.get());
-    const int stride = cairo_image_surface_get_stride(surface.get());
-    return reinterpret_cast<const std::uint32_t*>(data +
-                                                  static_cast<std::ptrdiff_t>(y) * stride)[x] &
-           0xffffffu;
-  }
-  int red(int x, int y) const { return (at(x, y) >> 16) & 0xff; }
-  int green(int x, int y) const { return (at(x, y) >> 8) & 0xff; }
-  int blue(int x, int y) const { return at(x, y) & 0xff; }
-};
-
-Png readPng(const fs::path& path) {
-  Png p;
-  p.surface.reset(cairo_image_surface_create_from_png(path.string().c_str()));
-  EXPECT_EQ(cairo_surface_status(p.surface.get()), CAIRO_STATUS_SUCCESS) << path;
-  p.width = cairo_image_surface_get_width(p.surface.get());
-  p.height = cairo_image_surface_get_height(p.surface.get());
-  return p;
-}
+using ctxsar::testing::readPng;
+using Png = ctxsar::testing::PngImage;
 
 // Two parameters; a failed cycle; a good and a bad reload; a line of a type this reader does not
 // know; a blank line.
