@@ -231,6 +231,30 @@ std::vector<Box> searchBoxes(const world::GridGeometry& g, const PlanRequest& re
   return {local};
 }
 
+/// Throws ctxsar::LogicError unless the request's start and goal are finite.
+void requireFiniteEnds(const PlanRequest& request) {
+  if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) ||
+      !std::isfinite(request.goal.x_m) || !std::isfinite(request.goal.y_m))
+    throw LogicError("OmplPlanner::plan: start and goal must be finite");
+}
+
+/// Runs `attempt(box, index)` for each box in turn until one ends other than NoPathFound; the
+/// iterations of every attempt made are summed into the result.
+template <typename Attempt>
+PlanResult firstConclusive(const std::vector<Box>& boxes, Attempt attempt) {
+  PlanResult result;
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    PlanResult r = attempt(boxes[i], i);
+    result.iterations += r.iterations;
+    if (r.status != PlanStatus::NoPathFound) {
+      r.iterations = result.iterations;
+      return r;
+    }
+  }
+  result.status = PlanStatus::NoPathFound;
+  return result;
+}
+
 /// The cells of `map` that cover `box` grown by `pad_m`, clipped to the grid, as a grid of its
 /// own (same resolution, origin moved to the crop's lower-left cell).
 world::OccupancyGrid cropGrid(const world::OccupancyGrid& map, const Box& box, double pad_m) {
@@ -260,8 +284,8 @@ world::OccupancyGrid cropGrid(const world::OccupancyGrid& map, const Box& box, d
 }
 
 /// Whether an 8-connected chain of cells inside `box`, each of whose clearance meets the least
-/// requirement of any point in the cell, links the start's cell to the goal's. Every valid state lies in such a cell, so
-/// without a chain no search can succeed.
+/// requirement of any point in the cell, links the start's cell to the goal's. Every valid state
+/// lies in such a cell, so without a chain no search can succeed.
 bool cellsConnect(const ClearanceField& field, const Requirement& req, const Box& box, double sx,
                   double sy, double gx, double gy) {
   const auto& g = field.geometry();
@@ -382,9 +406,7 @@ std::string_view OmplPlanner::name() const {
 }
 
 PlanResult OmplPlanner::plan(const world::OccupancyGrid& map, const PlanRequest& request) const {
-  if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) ||
-      !std::isfinite(request.goal.x_m) || !std::isfinite(request.goal.y_m))
-    throw LogicError("OmplPlanner::plan: start and goal must be finite");
+  requireFiniteEnds(request);
   const auto& g = map.geometry;
   if (g.width <= 0 || g.height <= 0 ||
       map.data.size() != static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height)) {
@@ -394,40 +416,19 @@ PlanResult OmplPlanner::plan(const world::OccupancyGrid& map, const PlanRequest&
   // The field is built only where the search may sample (plus a pad, so that clearances up to
   // kFieldPadM inside the box are exact): building it on a whole 10^6-cell arena for every plan
   // dominated a mission's time (docs/performance.md).
-  const std::vector<Box> boxes = searchBoxes(g, request, options_.planning_margin_m);
-  PlanResult result;
-  for (std::size_t attempt = 0; attempt < boxes.size(); ++attempt) {
-    const world::OccupancyGrid crop = cropGrid(map, boxes[attempt], kFieldPadM);
-    const ClearanceField field(crop, options_.cells, request.is_critical);
-    const PlanResult r = planInBox(field, request, boxes[attempt], attempt);
-    result.iterations += r.iterations;
-    if (r.status != PlanStatus::NoPathFound) {
-      PlanResult out = r;
-      out.iterations = result.iterations;
-      return out;
-    }
-  }
-  result.status = PlanStatus::NoPathFound;
-  return result;
+  return firstConclusive(searchBoxes(g, request, options_.planning_margin_m),
+                         [&](const Box& box, std::size_t attempt) {
+                           const ClearanceField field(cropGrid(map, box, kFieldPadM),
+                                                      options_.cells, request.is_critical);
+                           return planInBox(field, request, box, attempt);
+                         });
 }
 
 PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& request) const {
-  if (!std::isfinite(request.start.x_m) || !std::isfinite(request.start.y_m) ||
-      !std::isfinite(request.goal.x_m) || !std::isfinite(request.goal.y_m))
-    throw LogicError("OmplPlanner::plan: start and goal must be finite");
-  const std::vector<Box> boxes = searchBoxes(field.geometry(), request, options_.planning_margin_m);
-  PlanResult result;
-  for (std::size_t attempt = 0; attempt < boxes.size(); ++attempt) {
-    const PlanResult r = planInBox(field, request, boxes[attempt], attempt);
-    result.iterations += r.iterations;
-    if (r.status != PlanStatus::NoPathFound) {
-      PlanResult out = r;
-      out.iterations = result.iterations;
-      return out;
-    }
-  }
-  result.status = PlanStatus::NoPathFound;
-  return result;
+  requireFiniteEnds(request);
+  return firstConclusive(
+      searchBoxes(field.geometry(), request, options_.planning_margin_m),
+      [&](const Box& box, std::size_t attempt) { return planInBox(field, request, box, attempt); });
 }
 
 PlanResult OmplPlanner::planInBox(const ClearanceField& field, const PlanRequest& request,
@@ -491,8 +492,8 @@ PlanResult OmplPlanner::planInBox(const ClearanceField& field, const PlanRequest
   pdef->setStartAndGoalStates(start, goal, fine ? kGoalToleranceM : 1e-9);
   ob::OptimizationObjectivePtr objective;
   if (fine) {
-    objective =
-        std::make_shared<LengthClearanceObjective>(si, field, options_.clearance_weight_m, 2.0 * res);
+    objective = std::make_shared<LengthClearanceObjective>(si, field, options_.clearance_weight_m,
+                                                           2.0 * res);
     pdef->setOptimizationObjective(objective);
   }
 
