@@ -47,17 +47,6 @@ struct MergeArgs {
   std::string out;
 };
 
-/// A shipped path: as given when it exists relative to the working directory, else in the
-/// source tree (as `ctxsar run` resolves its defaults).
-fs::path shipped(const std::string& rel) {
-  if (fs::exists(rel)) return rel;
-#ifdef CTXSAR_APP_SOURCE_DIR
-  const fs::path in_tree = fs::path(CTXSAR_APP_SOURCE_DIR) / rel;
-  if (fs::exists(in_tree)) return in_tree;
-#endif
-  return rel;
-}
-
 std::string clock(double s) {
   if (s < 0) return "?";
   const long t = static_cast<long>(s + 0.5);
@@ -82,11 +71,11 @@ int runExperiment(const ExperimentArgs& a) {
   experiment::CampaignOptions o;
   o.runs = a.runs;
   o.jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
-  o.world = a.world.empty() ? shipped("maps/german_open_2008") : fs::path(a.world);
+  o.world = a.world.empty() ? shippedPath("maps/german_open_2008") : fs::path(a.world);
   o.rules_context =
-      a.rules_context.empty() ? shipped("prolog/rules/context.pl") : fs::path(a.rules_context);
+      a.rules_context.empty() ? shippedPath("prolog/rules/context.pl") : fs::path(a.rules_context);
   o.rules_free =
-      a.rules_free.empty() ? shipped("prolog/rules/context_free.pl") : fs::path(a.rules_free);
+      a.rules_free.empty() ? shippedPath("prolog/rules/context_free.pl") : fs::path(a.rules_free);
   o.duration_s = a.duration_s;
   o.first_seed = a.seed;
   o.out_dir = a.out;

@@ -27,22 +27,11 @@ struct RunArgs {
   std::string out;
 };
 
-/// A shipped path: as given when it exists relative to the working directory, else in the
-/// source tree.
-fs::path shipped(const std::string& rel) {
-  if (fs::exists(rel)) return rel;
-#ifdef CTXSAR_APP_SOURCE_DIR
-  const fs::path in_tree = fs::path(CTXSAR_APP_SOURCE_DIR) / rel;
-  if (fs::exists(in_tree)) return in_tree;
-#endif
-  return rel;
-}
-
 int runMission(const RunArgs& a) {
   robot::seedOmplProcessOnce(static_cast<std::uint32_t>(a.seed));  // first OMPL use in the process
   mission::MissionOptions o;
-  o.world_dir = a.world.empty() ? shipped("maps/german_open_2008") : fs::path(a.world);
-  o.rules_file = a.rules.empty() ? shipped("prolog/rules/context.pl") : fs::path(a.rules);
+  o.world_dir = a.world.empty() ? shippedPath("maps/german_open_2008") : fs::path(a.world);
+  o.rules_file = a.rules.empty() ? shippedPath("prolog/rules/context.pl") : fs::path(a.rules);
   o.duration_s = a.duration_s;
   o.seed = a.seed;
   o.realtime = a.realtime;

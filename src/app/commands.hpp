@@ -5,7 +5,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
+#include <string>
 
 namespace ctxsar::app {
 
@@ -16,6 +18,10 @@ void registerStatsCommand(CLI::App& app, Runner& run);
 void registerRunCommand(CLI::App& app, Runner& run);
 void registerExperimentCommand(CLI::App& app, Runner& run);
 void registerReplayCommand(CLI::App& app, Runner& run);
+
+/// A shipped file or folder (a default world, a rule set): `rel` as given when it exists
+/// relative to the working directory, else in the source tree the binary was built from.
+std::filesystem::path shippedPath(const std::string& rel);
 
 /// Exit codes shared by every command (DESIGN §5).
 inline constexpr int kExitOk = 0;
