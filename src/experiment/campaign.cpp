@@ -203,13 +203,13 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
   const std::vector<PlannedRun> plan = planRuns(o);
   CampaignResult result;
   std::vector<bool> finished(plan.size(), false);
-  std::vector<std::size_t> todo;
+  std::vector<std::size_t> to_launch;
   for (std::size_t k = 0; k < plan.size(); ++k) {
     if (runFinished(plan[k].dir)) {
       finished[k] = true;
       ++result.skipped;
     } else {
-      todo.push_back(k);
+      to_launch.push_back(k);
     }
   }
   std::map<std::size_t, FailedRun> failures;
@@ -235,8 +235,8 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
   report();
 
   while (true) {
-    while (!stop && running.size() < o.jobs && next < todo.size()) {
-      const std::size_t k = todo[next++];
+    while (!stop && running.size() < o.jobs && next < to_launch.size()) {
+      const std::size_t k = to_launch[next++];
       const PlannedRun& r = plan[k];
       fs::remove_all(r.dir, ec);  // an unfinished folder of an earlier attempt
       fs::create_directories(r.dir, ec);

@@ -419,24 +419,24 @@ bool ElevationMapper::integrate(const TiltedScanCloud& cloud) {
   // most of them once an area has been seen a few times — then cost a step or two of a descent
   // instead of two full ones. Testing before updating gives the same answers, since updating
   // one voxel never changes another voxel's value.
-  auto& todo = im.updates;
-  todo.clear();
+  auto& updates = im.updates;  // keys still to update, in order; a separator ends the misses
+  updates.clear();
   {
     KeySearch search(t);
     const float clamp_min = t.getClampingThresMinLog(), clamp_max = t.getClampingThresMaxLog();
     for (const std::uint64_t k : free_keys.inOrder()) {
       if (occupied_keys.contains(k)) continue;
       const octomap::OcTreeNode* n = search.find(unpack(k));
-      if (n == nullptr || n->getLogOdds() > clamp_min) todo.push_back(k);
+      if (n == nullptr || n->getLogOdds() > clamp_min) updates.push_back(k);
     }
-    todo.push_back(kUpdateSeparator);
+    updates.push_back(kUpdateSeparator);
     for (const std::uint64_t k : occupied_keys.inOrder()) {
       const octomap::OcTreeNode* n = search.find(unpack(k));
-      if (n == nullptr || n->getLogOdds() < clamp_max) todo.push_back(k);
+      if (n == nullptr || n->getLogOdds() < clamp_max) updates.push_back(k);
     }
   }
   bool occupied = false;
-  for (const std::uint64_t k : todo) {
+  for (const std::uint64_t k : updates) {
     if (k == kUpdateSeparator) {
       occupied = true;
       continue;
