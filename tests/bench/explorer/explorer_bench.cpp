@@ -97,12 +97,11 @@ Arena makeArena(double size_m, double resolution_m, double known_fraction, unsig
   return a;
 }
 
-// Argument: cell size in centimetres (20: the benchmark of record; 10: the mapper's default).
-void BM_FrontierDetection_Full(benchmark::State& state) {
-  const Arena a = makeArena(250.0, static_cast<double>(state.range(0)) / 100.0, 0.3, 42);
+/// One explorer update per iteration on `a`, with a priori terms split at the arena's middle.
+void runFrontierDetection(benchmark::State& state, const Arena& a, double middle_m) {
   ctxsar::robot::FrontierTerms terms;
-  terms.mobility_cost = [](double x, double) { return x < 125.0 ? 0.5 : 0.0; };
-  terms.victim_value = [](double, double y) { return y < 125.0 ? 1.0 : 0.5; };
+  terms.mobility_cost = [middle_m](double x, double) { return x < middle_m ? 0.5 : 0.0; };
+  terms.victim_value = [middle_m](double, double y) { return y < middle_m ? 1.0 : 0.5; };
   ctxsar::robot::FrontierExplorer explorer({}, terms);
   explorer.setInvalidator([](const ctxsar::robot::Frontier& f) { return f.size_cells < 4; });
   std::size_t frontiers = 0, visited = 0;
@@ -114,6 +113,12 @@ void BM_FrontierDetection_Full(benchmark::State& state) {
   }
   state.counters["frontiers"] = static_cast<double>(frontiers);
   state.counters["cells_visited"] = static_cast<double>(visited);
+}
+
+// Argument: cell size in centimetres (20: the benchmark of record; 10: the mapper's default).
+void BM_FrontierDetection_Full(benchmark::State& state) {
+  const Arena a = makeArena(250.0, static_cast<double>(state.range(0)) / 100.0, 0.3, 42);
+  runFrontierDetection(state, a, 125.0);
 }
 BENCHMARK(BM_FrontierDetection_Full)
     ->Arg(20)
@@ -127,20 +132,7 @@ BENCHMARK(BM_FrontierDetection_Full)
 // 2000 m², what seed 1 explored in 900 s) or late in a long mission (20%).
 void BM_FrontierDetection_Mission(benchmark::State& state) {
   const Arena a = makeArena(204.0, 0.2, static_cast<double>(state.range(0)) / 100.0, 42);
-  ctxsar::robot::FrontierTerms terms;
-  terms.mobility_cost = [](double x, double) { return x < 102.0 ? 0.5 : 0.0; };
-  terms.victim_value = [](double, double y) { return y < 102.0 ? 1.0 : 0.5; };
-  ctxsar::robot::FrontierExplorer explorer({}, terms);
-  explorer.setInvalidator([](const ctxsar::robot::Frontier& f) { return f.size_cells < 4; });
-  std::size_t frontiers = 0, visited = 0;
-  for (auto _ : state) {
-    const auto& r = explorer.update(a.grid, a.robot_x_m, a.robot_y_m);
-    frontiers = r.frontiers.size();
-    visited = r.cells_visited;
-    benchmark::DoNotOptimize(r.goal);
-  }
-  state.counters["frontiers"] = static_cast<double>(frontiers);
-  state.counters["cells_visited"] = static_cast<double>(visited);
+  runFrontierDetection(state, a, 102.0);
 }
 BENCHMARK(BM_FrontierDetection_Mission)
     ->Arg(5)
