@@ -1,6 +1,8 @@
 # The mission: the S loop and the context loop over the simulator (docs/mission.md).
 # cairo draws the mission's pictures (map.png, the parameter timeline); it stays private.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# libpng writes them (png_writer.cpp: a faster setting than cairo's own PNG writer).
+pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 ctxsar_library(mission
   SOURCES
     snapshot_builder.cpp
@@ -10,5 +12,6 @@ ctxsar_library(mission
     mission.cpp
     map_picture.cpp
     parameter_timeline.cpp
+    png_writer.cpp
   PUBLIC_LINKS ctxsar::context ctxsar::robot ctxsar::sim ctxsar::world ctxsar::core
-  PRIVATE_LINKS nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+  PRIVATE_LINKS nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::LIBPNG)

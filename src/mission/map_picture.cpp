@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <ctxsar/core/error.hpp>
+#include "png_writer.hpp"
 #include <ctxsar/mission/map_picture.hpp>
 #include <memory>
 #include <string>
@@ -595,11 +596,9 @@ void writeMapPicture(const MapPicture& picture, const std::filesystem::path& png
     drawPanel(cr.get(), picture, L);
     drawTitle(cr.get(), picture, L);
   }
-  const cairo_status_t status = cairo_surface_write_to_png(surface.get(), png.string().c_str());
-  if (status != CAIRO_STATUS_SUCCESS)
+  if (!writeRgb24Png(surface.get(), png))
     throw InputError(png.string(), 0,
-                     std::string("cannot write the map picture: ") +
-                         cairo_status_to_string(status) + " (expected a writable file path)");
+                     "cannot write the map picture (expected a writable file path)");
 }
 
 }  // namespace ctxsar::mission

@@ -156,10 +156,14 @@ bool sameNav(const robot::NavigatorParams& a, const robot::NavigatorParams& b) {
 
 std::string cycleRecordJson(const context::ContextSnapshot& snapshot,
                             const context::Decisions& decisions) {
-  json line;
-  line["snapshot"] = json::parse(context::toJson(snapshot));
-  line["decisions"] = decisionsJson(decisions);
-  return line.dump();
+  // toJson gives compact JSON: spliced in as it is, not parsed and dumped again (the same
+  // bytes; the parse cost as much as the rest of the logging).
+  std::string line = "{\"snapshot\":";
+  line += context::toJson(snapshot);
+  line += ",\"decisions\":";
+  line += decisionsJson(decisions).dump();
+  line += '}';
+  return line;
 }
 
 void MissionOptions::validate() const {
@@ -221,7 +225,8 @@ std::string MissionSummary::toJson() const {
                   {"plans_by_status", p.plans_by_status},
                   {"plan_iterations", p.plan_iterations},
                   {"frontier_updates", p.frontier_updates},
-                  {"frontiers_timed_out", p.frontiers_timed_out}};
+                  {"frontiers_timed_out", p.frontiers_timed_out},
+                  {"recoveries", p.recoveries}};
   return j.dump(2);
 }
 
@@ -246,6 +251,7 @@ struct Mission::Impl {
   std::unique_ptr<SnapshotBuilder> builder;
   std::unique_ptr<LiveContextSource> source;
   std::function<void(const CycleRecord&)> on_cycle;
+  std::function<void(const StepRecord&)> on_step;
   bool ran = false;
   MissionProfile prof;
   std::vector<MapPoint> trajectory, true_trajectory, stall_points;  ///< for map.png
@@ -514,7 +520,12 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
   robot::CriticalQuery critical = [this](double x, double y) { return elevation.isCritical(x, y); };
   nav_fresh = true;
   ScopedTimer timer(prof.navigation_s);
-  return nav->update(pose, t_s, mapper->grid(), critical).command;
+  const robot::NavigatorOutput& out = nav->update(pose, t_s, mapper->grid(), critical);
+  // The navigator's failure recovery clears the robot's transient obstacles (only while the
+  // mapper runs: a frozen map would stay cleared).
+  if (out.clear_around_m > 0.0 && mapper->params().map_enabled)
+    mapper->clearAround(pose.x_m, pose.y_m, out.clear_around_m);
+  return out.command;
 }
 
 context::SnapshotPtr Mission::Impl::snapshot(double t_s) {
@@ -615,6 +626,10 @@ void Mission::onCycle(std::function<void(const CycleRecord&)> callback) {
   impl_->on_cycle = std::move(callback);
 }
 
+void Mission::onStep(std::function<void(const StepRecord&)> callback) {
+  impl_->on_step = std::move(callback);
+}
+
 const LiveContextSource& Mission::contextSource() const { return *impl_->source; }
 
 MissionSummary Mission::run() {
@@ -666,6 +681,11 @@ MissionSummary Mission::run() {
       (void)out.time_s;
       m.perceive(out);
       m.track();
+      if (m.on_step) {
+        const auto& truth = m.sim->truePose();
+        m.on_step(StepRecord{t, truth.x_m, truth.y_m, truth.yaw_rad, m.pose.x_m, m.pose.y_m,
+                             m.mapper->exploredAreaM2(), m.sim->alive()});
+      }
       if (m.opt.realtime > 0.0)  // pacing only: nothing the mission computes depends on it
         std::this_thread::sleep_until(
             wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -731,6 +751,7 @@ MissionSummary Mission::run() {
   sum.profile.plans = m.nav->stats().plans;
   sum.profile.plans_failed = m.nav->stats().plans_failed;
   sum.profile.plan_iterations = m.nav->stats().iterations;
+  sum.profile.recoveries = m.nav->stats().recoveries;
   for (std::size_t i = 0; i < m.nav->stats().by_status.size(); ++i)
     if (m.nav->stats().by_status[i] > 0)
       sum.profile.plans_by_status[std::string(

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctxsar/core/error.hpp>
+#include "png_writer.hpp"
 #include <ctxsar/mission/parameter_timeline.hpp>
 #include <fstream>
 #include <map>
@@ -426,11 +427,9 @@ void writeParameterTimeline(const ParameterTimeline& tl, const std::filesystem::
   item(kError, 1.0, "failed context cycle (decisions unchanged)");
 
   owner.reset();
-  const cairo_status_t status = cairo_surface_write_to_png(surface.get(), png.string().c_str());
-  if (status != CAIRO_STATUS_SUCCESS)
+  if (!writeRgb24Png(surface.get(), png))
     throw InputError(png.string(), 0,
-                     std::string("cannot write the parameter timeline: ") +
-                         cairo_status_to_string(status) + " (expected a writable file path)");
+                     "cannot write the parameter timeline (expected a writable file path)");
 }
 
 void writeParameterTimeline(const std::filesystem::path& decisions_jsonl,

@@ -45,6 +45,12 @@ std::string_view toString(Recovery recovery) {
       return "backing_up";
     case Recovery::ShiftedReplan:
       return "shifted_replan";
+    case Recovery::Clearing:
+      return "clearing";
+    case Recovery::Spinning:
+      return "spinning";
+    case Recovery::RecoveryBackup:
+      return "recovery_backup";
   }
   return "unknown";
 }
@@ -70,6 +76,13 @@ void NavigatorOptions::validate() const {
   requirePositive(backup_timeout_s, "backup_timeout_s");
   requirePositive(recovery_shift_m, "recovery_shift_m");
   requirePositive(stall_obstacle_radius_m, "stall_obstacle_radius_m");
+  if (recovery_after_failures < 0)
+    throw LogicError("NavigatorOptions.recovery_after_failures must be >= 0, got " +
+                     std::to_string(recovery_after_failures));
+  requirePositive(failure_radius_m, "failure_radius_m");
+  requirePositive(clear_radius_m, "clear_radius_m");
+  requirePositive(spin_rad, "spin_rad");
+  requirePositive(spin_speed_radps, "spin_speed_radps");
 }
 
 Navigator::Navigator(NavigatorOptions options)
@@ -110,7 +123,7 @@ void Navigator::setGoal(const Waypoint& goal) {
   path_planner_.reset();
   need_plan_ = true;
   plan_failed_ = false;
-  phase_ = Phase::Normal;
+  if (!inFailureRecovery()) phase_ = Phase::Normal;  // the robot's spot, not the goal, is wrong
   shifted_plan_pending_ = false;
 }
 
@@ -120,8 +133,77 @@ void Navigator::cancel() {
   path_planner_.reset();
   need_plan_ = false;
   plan_failed_ = false;
-  phase_ = Phase::Normal;
+  if (!inFailureRecovery()) phase_ = Phase::Normal;
   shifted_plan_pending_ = false;
+}
+
+void Navigator::noteFailure(const Pose2D& pose, PlanStatus status, double t_s) {
+  (void)t_s;
+  if (status != PlanStatus::NoPathFound && status != PlanStatus::StartInCollision &&
+      status != PlanStatus::StartOffMap)
+    return;  // the goal's problem: the owner picks another
+  if (failures_in_row_ == 0 ||
+      std::hypot(pose.x_m - failures_from_.x_m, pose.y_m - failures_from_.y_m) >
+          options_.failure_radius_m) {
+    failures_in_row_ = 0;
+    failures_from_ = {pose.x_m, pose.y_m};
+  }
+  ++failures_in_row_;
+  if (options_.recovery_after_failures == 0 ||
+      failures_in_row_ < options_.recovery_after_failures || phase_ != Phase::Normal)
+    return;
+  failures_in_row_ = 0;
+  ++stats_.recoveries;
+  // Clear: the stall spots remembered around the robot may be what walls it in.
+  std::erase_if(stall_obstacles_, [&](const Waypoint& o) {
+    return std::hypot(o.x_m - pose.x_m, o.y_m - pose.y_m) <= options_.clear_radius_m;
+  });
+  recovery_clear_pending_ = true;
+  phase_ = Phase::Spinning;
+  spun_rad_ = 0.0;
+  last_yaw_ = pose.yaw_rad;
+  backup_start_s_ = t_s;
+  shifted_plan_pending_ = false;
+}
+
+std::optional<NavigatorOutput> Navigator::recoveryStep(const Pose2D& pose, double t_s,
+                                                       bool stalled) {
+  NavigatorOutput out;
+  if (recovery_clear_pending_) {
+    recovery_clear_pending_ = false;
+    out.clear_around_m = options_.clear_radius_m;
+  }
+  if (phase_ == Phase::Spinning) {
+    spun_rad_ += std::abs(std::remainder(pose.yaw_rad - last_yaw_, 2.0 * M_PI));
+    last_yaw_ = pose.yaw_rad;
+    const double speed = std::min(options_.spin_speed_radps, params_.max_jog_radps);
+    const double timeout = 1.5 * options_.spin_rad / speed + 2.0;
+    if (spun_rad_ < options_.spin_rad && t_s - backup_start_s_ < timeout && !stalled) {
+      out.command = {0.0, speed};
+      out.recovery = out.clear_around_m > 0.0 ? Recovery::Clearing : Recovery::Spinning;
+      out.status = NavStatus::Following;
+      return out;
+    }
+    phase_ = Phase::RecoveryBackup;
+    backup_start_ = pose;
+    backup_start_s_ = t_s;
+  }
+  if (phase_ == Phase::RecoveryBackup) {
+    const double moved = std::hypot(pose.x_m - backup_start_.x_m, pose.y_m - backup_start_.y_m);
+    if (moved < options_.backup_distance_m && t_s - backup_start_s_ < options_.backup_timeout_s &&
+        !stalled) {
+      out.command = {-std::min(options_.backup_speed_mps, params_.max_speed_mps), 0.0};
+      out.recovery = Recovery::RecoveryBackup;
+      out.status = NavStatus::Following;
+      return out;
+    }
+    phase_ = Phase::Normal;
+    if (goal_) {
+      need_plan_ = true;  // at once: the recovery was for this
+      plan_failed_ = false;
+    }
+  }
+  return std::nullopt;
 }
 
 const OmplPlannerOptions& Navigator::setupOptions() const {
@@ -239,11 +321,13 @@ bool Navigator::tryPlan(const Pose2D& pose, const world::OccupancyGrid& map,
         continue;
       }
       out.replanned = true;
+      failures_in_row_ = 0;
       return true;
     }
     // Only the fine setup manoeuvres: it tries shifted starts when the robot's own is in collision.
     if (!shifted && !(fine && result.status == PlanStatus::StartInCollision)) break;
   }
+  noteFailure(pose, last_plan_status_, last_plan_attempt_s_);
   return false;
 }
 
@@ -257,6 +341,13 @@ NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::O
   const bool new_stall = stalled && !was_stalled_;
   was_stalled_ = stalled;
   if (!stalled) fine_recoveries_in_stall_ = 0;
+
+  if (inFailureRecovery()) {
+    if (auto step = recoveryStep(pose, t_s, stalled)) {
+      if (stalled) step->status = NavStatus::Stalled;
+      return finish(*step);
+    }
+  }
 
   if (!goal_) {
     out.status = stalled ? NavStatus::Stalled : NavStatus::Idle;

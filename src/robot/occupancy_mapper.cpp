@@ -97,6 +97,25 @@ double OccupancyMapper::exploredAreaM2() const {
   return static_cast<double>(explored_cells_) * r * r;
 }
 
+void OccupancyMapper::clearAround(double x_m, double y_m, double radius_m) {
+  const auto& g = grid_.geometry;
+  const double res = g.resolution_m;
+  const int ix0 = std::max(0, static_cast<int>(std::floor((x_m - radius_m - g.origin_x_m) / res)));
+  const int ix1 =
+      std::min(g.width - 1, static_cast<int>(std::floor((x_m + radius_m - g.origin_x_m) / res)));
+  const int iy0 = std::max(0, static_cast<int>(std::floor((y_m - radius_m - g.origin_y_m) / res)));
+  const int iy1 =
+      std::min(g.height - 1, static_cast<int>(std::floor((y_m + radius_m - g.origin_y_m) / res)));
+  for (int iy = iy0; iy <= iy1; ++iy)
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const double cx = g.origin_x_m + (ix + 0.5) * res, cy = g.origin_y_m + (iy + 0.5) * res;
+      if (std::hypot(cx - x_m, cy - y_m) > radius_m) continue;
+      const std::size_t k = static_cast<std::size_t>(iy) * g.width + ix;
+      if (grid_.data[k] == world::OccupancyGrid::kOccupied)
+        update(k, static_cast<std::int16_t>(-log_odds_[k]));
+    }
+}
+
 void OccupancyMapper::update(std::size_t index, std::int16_t delta) {
   const int next = std::clamp<int>(log_odds_[index] + delta, min_, max_);
   log_odds_[index] = static_cast<std::int16_t>(next);

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/robot/ompl_planner.hpp>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -362,6 +363,9 @@ OmplPlannerOptions OmplPlannerOptions::fine() {
   o.inflation_m = 0.05;
   o.check_step_cells = 0.25;
   o.max_iterations = 2000;
+  // converged_iterations stays 0 (the whole budget): ending at 400 iterations without a 1 %
+  // gain halved the fine planner's cost but its escapes from stalls failed more often (seed 1,
+  // context.pl: an unsolvable stall at 274 s instead of none; docs/navigation.md).
   o.range_m = 1.5;
   o.planning_margin_m = 6.0;
   o.goal_bias = 0.05;
@@ -384,6 +388,9 @@ void OmplPlannerOptions::validate() const {
   if (!std::isfinite(clearance_weight_m) || clearance_weight_m < 0.0)
     throw LogicError("OmplPlannerOptions.clearance_weight_m must be finite and >= 0, got " +
                      std::to_string(clearance_weight_m));
+  if (!std::isfinite(converged_fraction) || converged_fraction < 0.0 || converged_fraction >= 1.0)
+    throw LogicError("OmplPlannerOptions.converged_fraction must be in [0, 1), got " +
+                     std::to_string(converged_fraction));
   if (!std::isfinite(release_m) || release_m < 0.0)
     throw LogicError("OmplPlannerOptions.release_m must be finite and >= 0, got " +
                      std::to_string(release_m));
@@ -498,8 +505,9 @@ PlanResult OmplPlanner::planInBox(const ClearanceField& field, const PlanRequest
   }
 
   ob::PlannerPtr planner;
+  std::shared_ptr<og::RRTstar> rrt_star;
   if (fine) {
-    auto rrt_star = std::make_shared<og::RRTstar>(si);
+    rrt_star = std::make_shared<og::RRTstar>(si);
     rrt_star->setRange(options_.range_m);
     rrt_star->setGoalBias(
         0.0);  // the seeded sampler biases instead (RRT*'s own RNG is process-seeded)
@@ -514,8 +522,25 @@ PlanResult OmplPlanner::planInBox(const ClearanceField& field, const PlanRequest
 
   std::uint64_t iterations = 0;
   const std::uint64_t budget = options_.max_iterations;
-  const ob::PlannerTerminationCondition ptc(
-      [&iterations, budget] { return ++iterations > budget; });
+  // RRT* refines its path for the whole budget; most of a short plan's budget bought nothing
+  // (the best cost had stopped moving), so the search ends once it converged. OMPL evaluates
+  // the condition once per iteration, hence the count stays deterministic.
+  const std::uint64_t window = rrt_star ? options_.converged_iterations : 0;
+  const double gain = options_.converged_fraction;
+  double best = std::numeric_limits<double>::infinity();
+  std::uint64_t best_at = 0;
+  const og::RRTstar* star = rrt_star.get();
+  const ob::PlannerTerminationCondition ptc([&] {
+    if (++iterations > budget) return true;
+    if (window == 0) return false;
+    const double cost = star->bestCost().value();  // NaN or infinite before a solution
+    if (!std::isfinite(cost)) return false;
+    if (cost < best * (1.0 - gain)) {
+      best = cost;
+      best_at = iterations;
+    }
+    return iterations - best_at > window;
+  });
   const ob::PlannerStatus status = planner->solve(ptc);
   result.iterations += std::min(iterations, budget);
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution())

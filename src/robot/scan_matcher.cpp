@@ -6,7 +6,6 @@
 #include <ctxsar/robot/scan_matcher.hpp>
 #include <deque>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 namespace ctxsar::robot {
@@ -66,45 +65,71 @@ double angleDiff(double a, double b) { return std::remainder(a - b, 2.0 * M_PI);
 
 }  // namespace
 
-/// Keyframes in the world frame and a hash grid over their points (cell = the widest
-/// correspondence gate, so the 3 x 3 cells around a query hold every candidate).
+/// Keyframes in the world frame and a dense grid over their points (cells of kCellM, the
+/// points of each cell stored contiguously, cells in row-major order). A query reads the cells
+/// within its gate: 5 x 5 cells for the wide gate, 3 x 3 for the final one. The answer is the
+/// nearest point within the gate, exactly as the hash grid of gate-sized cells that this
+/// replaces gave it (which read 3 x 3 half-metre cells, ~200 points near a wall, through a hash
+/// lookup each: 60 % of a match).
 struct ScanMatcher::LocalMap {
+  static constexpr double kCellM = 0.25;
   std::deque<std::vector<RefPoint>> keyframes;
-  std::vector<RefPoint> points;
-  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells;
-  double cell_m = 0.5;
-
-  static std::int64_t key(std::int64_t ix, std::int64_t iy) {
-    return (ix << 32) ^ (iy & 0xffffffff);
-  }
+  std::vector<RefPoint> points;  // sorted by cell
+  double x0_m = 0.0, y0_m = 0.0;
+  int width = 0, height = 0;
+  std::vector<std::uint32_t> cell_start;  // points of cell k: [cell_start[k], cell_start[k + 1])
 
   void rebuild() {
+    std::vector<RefPoint> all;
+    for (const auto& kf : keyframes) all.insert(all.end(), kf.begin(), kf.end());
     points.clear();
-    cells.clear();
-    for (const auto& kf : keyframes) points.insert(points.end(), kf.begin(), kf.end());
-    for (std::uint32_t i = 0; i < points.size(); ++i) {
-      const auto ix = static_cast<std::int64_t>(std::floor(points[i].p.x() / cell_m));
-      const auto iy = static_cast<std::int64_t>(std::floor(points[i].p.y() / cell_m));
-      cells[key(ix, iy)].push_back(i);
+    cell_start.clear();
+    width = height = 0;
+    if (all.empty()) return;
+    double lo_x = all[0].p.x(), hi_x = lo_x, lo_y = all[0].p.y(), hi_y = lo_y;
+    for (const auto& r : all) {
+      lo_x = std::min(lo_x, r.p.x());
+      hi_x = std::max(hi_x, r.p.x());
+      lo_y = std::min(lo_y, r.p.y());
+      hi_y = std::max(hi_y, r.p.y());
     }
+    x0_m = lo_x;
+    y0_m = lo_y;
+    width = static_cast<int>(std::floor((hi_x - lo_x) / kCellM)) + 1;
+    height = static_cast<int>(std::floor((hi_y - lo_y) / kCellM)) + 1;
+    const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+    std::vector<std::uint32_t> cell_of(all.size());
+    cell_start.assign(n + 1, 0);
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const int cx = std::min(width - 1, static_cast<int>((all[i].p.x() - x0_m) / kCellM));
+      const int cy = std::min(height - 1, static_cast<int>((all[i].p.y() - y0_m) / kCellM));
+      cell_of[i] = static_cast<std::uint32_t>(static_cast<std::size_t>(cy) * width + cx);
+      ++cell_start[cell_of[i] + 1];
+    }
+    for (std::size_t k = 0; k < n; ++k) cell_start[k + 1] += cell_start[k];
+    points.resize(all.size());
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < all.size(); ++i) points[fill[cell_of[i]]++] = all[i];
   }
-
   /// The nearest reference point within `gate` of q, or nullptr.
   const RefPoint* nearest(const Eigen::Vector2d& q, double gate) const {
-    const auto ix = static_cast<std::int64_t>(std::floor(q.x() / cell_m));
-    const auto iy = static_cast<std::int64_t>(std::floor(q.y() / cell_m));
+    if (width == 0) return nullptr;
+    const int x_lo = std::max(0, static_cast<int>(std::floor((q.x() - gate - x0_m) / kCellM)));
+    const int x_hi =
+        std::min(width - 1, static_cast<int>(std::floor((q.x() + gate - x0_m) / kCellM)));
+    const int y_lo = std::max(0, static_cast<int>(std::floor((q.y() - gate - y0_m) / kCellM)));
+    const int y_hi =
+        std::min(height - 1, static_cast<int>(std::floor((q.y() + gate - y0_m) / kCellM)));
+    if (x_lo > x_hi || y_lo > y_hi) return nullptr;  // the gate misses the map's box
     const RefPoint* best = nullptr;
     double best_d2 = gate * gate;
-    for (std::int64_t dx = -1; dx <= 1; ++dx) {
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        const auto it = cells.find(key(ix + dx, iy + dy));
-        if (it == cells.end()) continue;
-        for (const std::uint32_t i : it->second) {
-          const double d2 = (points[i].p - q).squaredNorm();
-          if (d2 < best_d2) {
-            best_d2 = d2;
-            best = &points[i];
-          }
+    for (int cy = y_lo; cy <= y_hi; ++cy) {
+      const std::size_t row = static_cast<std::size_t>(cy) * width;
+      for (std::uint32_t i = cell_start[row + x_lo]; i < cell_start[row + x_hi + 1]; ++i) {
+        const double d2 = (points[i].p - q).squaredNorm();
+        if (d2 < best_d2) {
+          best_d2 = d2;
+          best = &points[i];
         }
       }
     }
@@ -147,7 +172,6 @@ ScanMatcher::ScanMatcher(ScanMatcherOptions options)
           "in [1, 1000]");
   require(std::isfinite(o.normal_neighbour_max_m) && o.normal_neighbour_max_m > 0.0,
           "normal_neighbour_max_m", o.normal_neighbour_max_m, "a finite value > 0");
-  map_->cell_m = o.max_correspondence_distance_m;
 }
 
 ScanMatcher::~ScanMatcher() = default;

@@ -54,22 +54,23 @@ inline constexpr double kTimelinePeriodS = 10.0;
 /// Where a mission's wall-clock time went (seconds of run()'s thread, measured with
 /// steady_clock around each module's call; reported, never used by the mission).
 struct MissionProfile {
-  double sim_s = 0.0;           ///< Simulator::step: physics, hazards, every sensor
-  double scan_match_s = 0.0;    ///< ScanMatcher::update
-  double mapping_s = 0.0;       ///< OccupancyMapper::integrate
-  double elevation_s = 0.0;     ///< OctoMap integration and detection ahead
-  double frontiers_s = 0.0;     ///< FrontierExplorer::update
-  double navigation_s = 0.0;    ///< Navigator::update: planning, path checks, following
-  double victims_s = 0.0;       ///< VictimManager::update (photos included)
-  double snapshot_s = 0.0;      ///< building the context snapshot (S → Td/c)
-  double reasoning_s = 0.0;     ///< Reasoner::cycle (R)
-  double logging_s = 0.0;       ///< snapshots.jsonl and decisions.jsonl
-  std::size_t plans = 0;        ///< planner calls (Navigator::stats)
+  double sim_s = 0.0;         ///< Simulator::step: physics, hazards, every sensor
+  double scan_match_s = 0.0;  ///< ScanMatcher::update
+  double mapping_s = 0.0;     ///< OccupancyMapper::integrate
+  double elevation_s = 0.0;   ///< OctoMap integration and detection ahead
+  double frontiers_s = 0.0;   ///< FrontierExplorer::update
+  double navigation_s = 0.0;  ///< Navigator::update: planning, path checks, following
+  double victims_s = 0.0;     ///< VictimManager::update (photos included)
+  double snapshot_s = 0.0;    ///< building the context snapshot (S → Td/c)
+  double reasoning_s = 0.0;   ///< Reasoner::cycle (R)
+  double logging_s = 0.0;     ///< snapshots.jsonl and decisions.jsonl
+  std::size_t plans = 0;      ///< planner calls (Navigator::stats)
   std::size_t plans_failed = 0;
   std::map<std::string, std::size_t> plans_by_status;  ///< "no_path_found": n, ... (non-zero)
   std::uint64_t plan_iterations = 0;
   std::size_t frontier_updates = 0;
   std::size_t frontiers_timed_out = 0;  ///< frontier goals given up for lack of progress
+  std::size_t recoveries = 0;  ///< the navigator's failure recoveries (clear, spin, back up)
 };
 
 /// The outcome of run().
@@ -112,6 +113,19 @@ struct MissionSummary {
   std::string toJson() const;
 };
 
+/// One S step of a mission: the simulator's ground truth next to the robot's estimate (for
+/// invariant tests and tools; nothing in the mission reads it back).
+struct StepRecord {
+  double time_s = 0.0;    ///< simulated time of the step
+  double true_x_m = 0.0;  ///< the simulator's true pose (world frame, m, rad)
+  double true_y_m = 0.0;
+  double true_yaw_rad = 0.0;
+  double estimated_x_m = 0.0;  ///< the robot's estimate (scan matcher on odometry)
+  double estimated_y_m = 0.0;
+  double explored_m2 = 0.0;  ///< OccupancyMapper::exploredAreaM2 after the step
+  bool alive = true;         ///< false once a fatal hazard ended the mission
+};
+
 /// One mission. Owned by the thread that calls run().
 class Mission {
  public:
@@ -125,10 +139,12 @@ class Mission {
 
   /// Called after every context cycle, on run()'s thread.
   void onCycle(std::function<void(const CycleRecord&)> callback);
+  /// Called after every simulator step (not at time 0), on run()'s thread.
+  void onStep(std::function<void(const StepRecord&)> callback);
 
   /// Runs the mission to its end and writes snapshots.jsonl, decisions.jsonl (each line
-  /// flushed as written), map.png, timeline.png and, last, summary.json to out_dir. Call once. Throws ctxsar::InputError when out_dir cannot be
-  /// written.
+  /// flushed as written), map.png, timeline.png and, last, summary.json to out_dir. Call once.
+  /// Throws ctxsar::InputError when out_dir cannot be written.
   MissionSummary run();
 
   /// The latest snapshot (a snapshot at time 0 before run()).

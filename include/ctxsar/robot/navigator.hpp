@@ -60,6 +60,19 @@ struct NavigatorOptions {
   /// are kept (oldest forgotten first).
   double stall_obstacle_radius_m = 0.15;
   std::size_t max_stall_obstacles = 32;
+  /// Failure recovery (as nav2's recovery server: clear, spin, back up), for both setups:
+  /// after this many plans in a row failed from the robot's own spot (no_path_found,
+  /// start_in_collision, start_off_map; a goal's own problems do not count) from within
+  /// failure_radius_m of where the run of failures began, the navigator forgets its stall spots
+  /// within clear_radius_m, asks for the map around it to be cleared
+  /// (NavigatorOutput::clear_around_m), spins spin_rad in place at spin_speed_radps (capped by
+  /// max jog; the laser then sees all around), backs up backup_distance_m and plans again.
+  /// 0 failures: never.
+  int recovery_after_failures = 3;
+  double failure_radius_m = 0.5;
+  double clear_radius_m = 1.5;
+  double spin_rad = 6.2831853;
+  double spin_speed_radps = 0.6;
   /// Seeds the navigator's generator, which draws one seed per planning request.
   std::uint64_t seed = 1;
 
@@ -80,9 +93,12 @@ std::string_view toString(NavStatus status);
 /// What the navigator did this step about a stall.
 enum class Recovery {
   None,
-  PushReplan,     ///< coarse: replanned from where it is stuck, the same way
-  BackingUp,      ///< fine: reversing away from the stall
-  ShiftedReplan,  ///< fine: replanned from a sideways-shifted start, avoiding the stall spot
+  PushReplan,      ///< coarse: replanned from where it is stuck, the same way
+  BackingUp,       ///< fine: reversing away from the stall
+  ShiftedReplan,   ///< fine: replanned from a sideways-shifted start, avoiding the stall spot
+  Clearing,        ///< planning kept failing: stall spots near the robot forgotten, map cleared
+  Spinning,        ///< failure recovery: turning in place
+  RecoveryBackup,  ///< failure recovery: reversing before planning again
 };
 std::string_view toString(Recovery recovery);
 
@@ -93,6 +109,9 @@ struct NavigatorOutput {
   PlanStatus plan_status = PlanStatus::Solved;  ///< of the last planning attempt
   Recovery recovery = Recovery::None;
   bool replanned = false;  ///< a new path was adopted in this step
+  /// > 0 (on the step a failure recovery starts): the owner should clear the transient
+  /// obstacles of its map within this radius of the robot (OccupancyMapper::clearAround).
+  double clear_around_m = 0.0;
 };
 
 /// Running totals of the navigator's planning (for profiles and tests).
@@ -102,6 +121,7 @@ struct NavigatorStats {
   std::uint64_t iterations = 0;  ///< planner iterations, summed
   /// Calls per PlanStatus, indexed by the enum's value (Solved first).
   std::array<std::size_t, 6> by_status{};
+  std::size_t recoveries = 0;  ///< failure recoveries started (clear, spin, back up)
 };
 
 /// Owned and stepped by the S loop's thread; the const getters may be called concurrently with
@@ -156,7 +176,10 @@ class Navigator {
   const NavigatorOptions& options() const { return options_; }
 
  private:
-  enum class Phase { Normal, BackingUp };
+  enum class Phase { Normal, BackingUp, Spinning, RecoveryBackup };
+  bool inFailureRecovery() const {
+    return phase_ == Phase::Spinning || phase_ == Phase::RecoveryBackup;
+  }
   bool tryPlan(const Pose2D& pose, const world::OccupancyGrid& map,
                const CriticalQuery& is_critical, bool shifted, bool same_seed,
                NavigatorOutput& out);
@@ -165,6 +188,10 @@ class Navigator {
   bool nearStallObstacle(double x_m, double y_m) const;
   const OmplPlannerOptions& setupOptions() const;
   NavigatorOutput finish(NavigatorOutput out);
+  /// Counts a failed plan from `pose`; starts the failure recovery when due.
+  void noteFailure(const Pose2D& pose, PlanStatus status, double t_s);
+  /// The failure recovery's step while it runs (spin, back up); nullopt once it is over.
+  std::optional<NavigatorOutput> recoveryStep(const Pose2D& pose, double t_s, bool stalled);
 
   NavigatorOptions options_;
   std::unique_ptr<PathPlanner> coarse_, fine_;
@@ -191,6 +218,11 @@ class Navigator {
   double backup_start_s_ = 0.0;
   bool shifted_plan_pending_ = false;
   std::vector<Waypoint> stall_obstacles_;
+  int failures_in_row_ = 0;
+  Waypoint failures_from_;
+  bool recovery_clear_pending_ = false;
+  double spun_rad_ = 0.0;
+  double last_yaw_ = 0.0;
 
   VelocityCommand last_cmd_;
   NavigatorOutput last_;

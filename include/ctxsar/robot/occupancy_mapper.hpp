@@ -79,6 +79,11 @@ class OccupancyMapper {
   double exploredAreaM2() const;
   /// Returns the cells that changed since the previous call and forgets them.
   MapChanges takeChanges();
+  /// Forgets the occupied cells whose centre lies within radius_m of (x_m, y_m) (world frame):
+  /// their log-odds return to 0, so they read unknown until the laser sees them again (the
+  /// navigator's failure recovery: obstacles that walled the robot in may have been transient
+  /// or noise). Explored area is unchanged (it never shrinks). Free cells are kept.
+  void clearAround(double x_m, double y_m, double radius_m);
   /// Forgets everything: all cells unknown, no pending changes.
   void clear();
 

@@ -38,8 +38,14 @@ struct OmplPlannerOptions {
   /// so that no motion between two valid states can cross an obstacle cell (see plan()).
   double check_step_cells = 1.0;
   /// Planner iterations (termination-condition evaluations) per attempt: the deterministic
-  /// budget. Coarse stops earlier at its first solution; Fine always spends all of it.
+  /// budget. Coarse stops earlier at its first solution; Fine stops earlier when its best cost
+  /// has converged (converged_iterations).
   std::uint64_t max_iterations = 200000;
+  /// Fine only: once a solution exists, the search stops when its cost has not improved by
+  /// more than converged_fraction in this many iterations (0: always spend max_iterations).
+  /// Counted in iterations, so still deterministic.
+  std::uint64_t converged_iterations = 0;
+  double converged_fraction = 0.01;
   /// Longest motion added to a tree in one step (OMPL's "range").
   double range_m = 4.0;
   /// Fine only: probability of sampling the goal (done by ctxsar's own seeded sampler).

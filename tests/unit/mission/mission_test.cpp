@@ -4,6 +4,7 @@
 #include <ctxsar/context/reasoner.hpp>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/mission/mission.hpp>
+#include <ctxsar/sim/world.hpp>
 #include <ctxsar/sim/world_generator.hpp>
 
 #include <gtest/gtest.h>
@@ -192,6 +193,47 @@ TEST_F(MissionTest, BothShippedRuleSetsRunAndWriteParsableOutputs) {
     for (const char* key : {"explored_m2", "victims_photographed", "time_to_live_s", "stalled"})
       EXPECT_TRUE(sum.contains(key)) << key;
     EXPECT_GT(sum.at("explored_final_m2").get<double>(), 0.0);
+  }
+}
+
+TEST_F(MissionTest, TheTrueTrajectoryNeverEntersAWallAndExploredAreaNeverShrinks) {
+  // Whole-mission invariants (issue 3), on the simulator's ground truth sampled every step:
+  // the robot's centre is never in a wall cell of the world, nor is any point of the straight
+  // motion between two steps (walked at a quarter cell); the explored area never decreases.
+  const sim::World world = sim::World::load(root_ / "world/world.yaml");
+  const double res = world.geometry().resolution_m;
+  for (const fs::path& rules : {kContext, kContextFree}) {
+    mission::Mission m(*runtime_, options("", rules, 4, 150.0));
+    std::vector<mission::StepRecord> steps;
+    m.onStep([&](const mission::StepRecord& r) { steps.push_back(r); });
+    const auto s = m.run();
+    ASSERT_GE(steps.size(), 10u) << rules;
+    EXPECT_NEAR(steps.back().time_s, s.end_time_s, 1e-9);
+    EXPECT_GT(s.distance_m, 5.0) << rules << ": the robot must move for the test to mean much";
+    const auto& start = world.start();
+    double px = start.x_m, py = start.y_m, explored = 0.0, last_t = 0.0;
+    std::size_t wall_samples = 0;
+    for (const auto& r : steps) {
+      EXPECT_GT(r.time_s, last_t);
+      last_t = r.time_s;
+      const double length = std::hypot(r.true_x_m - px, r.true_y_m - py);
+      const int n = std::max(1, static_cast<int>(std::ceil(length / (0.25 * res))));
+      for (int k = 1; k <= n; ++k) {
+        const double x = px + (r.true_x_m - px) * k / n, y = py + (r.true_y_m - py) * k / n;
+        if (world.isWallAt(x, y)) ++wall_samples;
+        EXPECT_FALSE(world.isWallAt(x, y))
+            << rules << ": the robot's true position (" << x << ", " << y << ") at t = " << r.time_s
+            << " s is in a wall cell";
+        if (wall_samples > 5) FAIL() << "stopping after 5 wall crossings";
+      }
+      px = r.true_x_m;
+      py = r.true_y_m;
+      EXPECT_GE(r.explored_m2, explored) << rules << " at t = " << r.time_s;
+      explored = r.explored_m2;
+    }
+    EXPECT_DOUBLE_EQ(explored, s.explored_final_m2);
+    for (std::size_t i = 1; i < s.explored_timeline.size(); ++i)
+      EXPECT_GE(s.explored_timeline[i].second, s.explored_timeline[i - 1].second);
   }
 }
 
