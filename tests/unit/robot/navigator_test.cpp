@@ -188,6 +188,40 @@ TEST(Navigator, FailedPlansAreRetriedAfterTheRetryPeriodOnly) {
   EXPECT_NE(planner->seeds[0], planner->seeds[1]);
 }
 
+TEST(Navigator, RepeatedFailuresFromOneSpotClearSpinBackUpAndPlanAgain) {
+  // nav2-style recovery: after 3 failed plans in a row from one spot the navigator asks for its
+  // map to be cleared around it, turns a full circle in place, backs up and plans again, even
+  // across new goals (the robot's spot is what fails, not the goal).
+  auto map = room();
+  auto coarse = std::make_unique<FlakyPlanner>(3);
+  auto* planner = coarse.get();
+  Navigator nav({}, std::move(coarse), std::make_unique<FlakyPlanner>(0));
+  nav.setGoal({8.0, 3.0});
+  double cleared = 0.0, turned = 0.0, reversed = 0.0;
+  bool new_goal_given = false;
+  const Trace trace = run(nav, {2.0, 3.0, 0.0}, map, 40.0, {}, [&](double t, Navigator& n) {
+    if (t > 1.55 && !new_goal_given) {  // after the second failure: a new goal, as a mission does
+      n.setGoal({8.0, 2.5});
+      new_goal_given = true;
+    }
+  });
+  for (const auto& o : trace.outputs) {
+    cleared = std::max(cleared, o.clear_around_m);
+    if (o.recovery == Recovery::Spinning || o.recovery == Recovery::Clearing) {
+      EXPECT_EQ(o.command.v_mps, 0.0);
+      turned += o.command.omega_radps * 0.1;
+    }
+    if (o.recovery == Recovery::RecoveryBackup) reversed -= o.command.v_mps * 0.1;
+  }
+  EXPECT_EQ(nav.stats().recoveries, 1u);
+  EXPECT_DOUBLE_EQ(cleared, nav.options().clear_radius_m);
+  EXPECT_GE(turned, 2 * M_PI - 0.1);
+  EXPECT_NEAR(reversed, nav.options().backup_distance_m, 0.02);
+  EXPECT_EQ(planner->calls, 4);  // 3 failures, then the plan after the recovery
+  EXPECT_TRUE(trace.reached);
+  // Two failures and a success do not trigger it (FailedPlansAreRetriedAfterTheRetryPeriodOnly).
+}
+
 TEST(Navigator, SwitchingTheMotionPlannerReplansWithTheOtherSetup) {
   auto map = room();
   Navigator nav;
