@@ -108,6 +108,7 @@ void SimOptions::validate() const {
   positive(escape_domega_ref_radps, "escape_domega_ref_radps");
   nonNegative(escape_min_v_mps, "escape_min_v_mps");
   nonNegative(escape_min_omega_radps, "escape_min_omega_radps");
+  positive(hazard_scale, "hazard_scale");
   positive(stall_unsolvable_after_s, "stall_unsolvable_after_s");
 }
 
@@ -380,7 +381,7 @@ struct Simulator::Impl {
     const double r_new = roughAt(pose.x_m, pose.y_m);
     const double hardness =
         r_new + o.stall_slope_weight * std::min(1.0, slope / o.big_ramp_slope_rad);
-    const double rate = o.stall_rate_per_s * hardness *
+    const double rate = o.stall_rate_per_s * o.hazard_scale * hardness *
                         std::pow(std::fabs(v) / o.stall_ref_speed_mps, o.stall_speed_exponent);
     if (rate > 0.0 && uniform(rng) < 1.0 - std::exp(-rate * dt)) {
       stalled = true;
@@ -391,7 +392,7 @@ struct Simulator::Impl {
   void tryEscape(double v, double w) {
     if (std::fabs(v) < o.escape_min_v_mps && std::fabs(w) < o.escape_min_omega_radps) return;
     const double speed = std::exp(-std::fabs(v) / o.escape_speed_scale_mps);
-    const double rate = o.escape_rate_per_s * speed *
+    const double rate = o.escape_rate_per_s / o.hazard_scale * speed *
                         (o.escape_variety_floor + (1.0 - o.escape_variety_floor) * variety);
     if (uniform(rng) < 1.0 - std::exp(-rate * o.dt_s)) {
       stalled = false;

@@ -1,12 +1,17 @@
 // `ctxsar experiment`: the paper's experiment (Tables 5 and 6), every mission in its own
-// `ctxsar run` process; `ctxsar experiment merge`: one report from several shards.
-// docs/experiments.md describes the outputs.
+// `ctxsar run` process; `ctxsar experiment merge`: one report from several shards;
+// `ctxsar experiment sweep`: the strongest fixed baseline; `ctxsar experiment table`: one table
+// over several experiments (the sensitivity study). docs/experiments.md describes the outputs.
 
 #include "commands.hpp"
 
+#include <ctxsar/context/prolog_runtime.hpp>
+#include <ctxsar/context/reasoner.hpp>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/experiment/campaign.hpp>
+#include <ctxsar/experiment/condition_table.hpp>
 #include <ctxsar/experiment/report.hpp>
+#include <ctxsar/experiment/sweep.hpp>
 
 #include <signal.h>
 #include <unistd.h>
@@ -14,6 +19,7 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -37,9 +43,27 @@ struct ExperimentArgs {
   std::size_t jobs = 0;  // 0: hardware concurrency
   std::string world, rules_context, rules_free;
   double duration_s = 900.0;
+  double hazard_scale = 1.0;
   std::uint64_t seed = 1;
   std::string out = "out/experiment";
   std::string shard;
+};
+
+struct SweepArgs {
+  std::vector<std::string> params;
+  std::size_t runs = 4;
+  std::size_t jobs = 0;  // 0: hardware concurrency
+  std::string world;
+  double duration_s = 900.0;
+  double hazard_scale = 1.0;
+  std::uint64_t seed = 1;
+  std::string out = "out/sweep";
+  bool dry_run = false;
+};
+
+struct TableArgs {
+  std::vector<std::string> dirs;
+  std::string out, csv;
 };
 
 struct MergeArgs {
@@ -57,6 +81,21 @@ std::string clock(double s) {
     std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
   }
   return buf;
+}
+
+fs::path selfExecutable() {
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw InputError("/proc/self/exe", 0, "cannot find the ctxsar binary: " + ec.message());
+  return exe;
+}
+
+void printProgress(bool tty, const experiment::Progress& p) {
+  if (!tty) return;
+  std::fprintf(stderr, "\r\033[Kruns %zu/%zu done, %zu running", p.done, p.total, p.running);
+  if (p.failed > 0) std::fprintf(stderr, ", %zu failed", p.failed);
+  std::fprintf(stderr, ", ETA %s", clock(p.eta_s).c_str());
+  std::fflush(stderr);
 }
 
 void installStopHandlers() {
@@ -77,23 +116,17 @@ int runExperiment(const ExperimentArgs& a) {
   o.rules_free =
       a.rules_free.empty() ? shippedPath("prolog/rules/context_free.pl") : fs::path(a.rules_free);
   o.duration_s = a.duration_s;
+  o.hazard_scale = a.hazard_scale;
   o.first_seed = a.seed;
   o.out_dir = a.out;
   if (!a.shard.empty()) std::tie(o.shard_index, o.shard_count) = experiment::parseShard(a.shard);
-  std::error_code ec;
-  o.executable = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw InputError("/proc/self/exe", 0, "cannot find the ctxsar binary: " + ec.message());
+  o.executable = selfExecutable();
   experiment::Campaign campaign(o);  // validates: bad input exits 2 before anything runs
 
   const bool tty = isatty(STDERR_FILENO) != 0;
   installStopHandlers();
-  const experiment::CampaignResult r = campaign.run(g_stop, [tty](const experiment::Progress& p) {
-    if (!tty) return;
-    std::fprintf(stderr, "\r\033[Kruns %zu/%zu done, %zu running", p.done, p.total, p.running);
-    if (p.failed > 0) std::fprintf(stderr, ", %zu failed", p.failed);
-    std::fprintf(stderr, ", ETA %s", clock(p.eta_s).c_str());
-    std::fflush(stderr);
-  });
+  const experiment::CampaignResult r =
+      campaign.run(g_stop, [tty](const experiment::Progress& p) { printProgress(tty, p); });
   if (tty) std::fprintf(stderr, "\r\033[K");
   experiment::writeOutputs(r.data, o.out_dir);
 
@@ -122,6 +155,95 @@ int runMerge(const MergeArgs& a) {
                dirs.size(), d.context.size(), d.context_free.size(), d.failed.size(),
                (fs::path(a.out) / "report.md").c_str());
   return d.failed.empty() ? kExitOk : kExitCheckFailed;
+}
+
+int runSweep(const SweepArgs& a) {
+  experiment::SweepOptions o;
+  for (const std::string& p : a.params) o.parameters.push_back(experiment::parseSweepParameter(p));
+  o.runs = a.runs;
+  o.jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
+  o.world = a.world.empty() ? shippedPath("maps/german_open_2008") : fs::path(a.world);
+  o.duration_s = a.duration_s;
+  o.hazard_scale = a.hazard_scale;
+  o.first_seed = a.seed;
+  o.out_dir = a.out;
+  o.executable = selfExecutable();
+  const experiment::Sweep sweep(o);  // validates: bad input exits 2 before anything runs
+
+  // The generated files pass the loader every rule file passes (the one `ctxsar run` uses),
+  // before any mission starts.
+  const std::vector<fs::path> files = sweep.writeRuleFiles();
+  {
+    context::PrologRuntime runtime;
+    for (const fs::path& f : files) {
+      context::Reasoner reasoner(runtime);
+      const context::LoadResult loaded = reasoner.load(f);
+      if (!loaded.ok) {
+        std::string msg =
+            "a generated sweep setting does not load (is every --param a Table 2 "
+            "parameter with values of its domain? docs/rules.md §7):";
+        for (const auto& d : loaded.diagnostics) msg += "\n  " + d.format();
+        throw InputError(f.string(), 0, msg);
+      }
+    }
+  }
+  const std::size_t total = sweep.settings().size() * o.runs;
+  if (a.dry_run) {
+    std::printf(
+        "sweep: %zu settings x %zu seeds = %zu missions (dry run: nothing ran); rule files "
+        "in %s\n",
+        sweep.settings().size(), o.runs, total, (o.out_dir / "rules").c_str());
+    for (const fs::path& f : files) std::printf("  %s\n", f.c_str());
+    return kExitOk;
+  }
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  installStopHandlers();
+  const experiment::SweepResult r =
+      sweep.run(g_stop, [tty](const experiment::Progress& p) { printProgress(tty, p); });
+  if (tty) std::fprintf(stderr, "\r\033[K");
+  std::size_t done = 0;
+  for (const auto& row : r.rows) done += row.runs.size();
+  std::fprintf(stderr,
+               "sweep: %zu settings, %zu/%zu runs done (%zu already done before), %zu failed, %s "
+               "wall%s -> %s\n",
+               r.rows.size(), done, total, r.skipped, r.failed.size(), clock(r.wall_s).c_str(),
+               r.interrupted ? ", interrupted (run the same command to resume)" : "",
+               (o.out_dir / "sweep.md").c_str());
+  if (!r.rows.empty() && done > 0) {
+    const auto& best = r.rows.front();
+    std::fprintf(stderr, "  best: %s, %.0f m2 mean at %s s over %zu runs, %zu stalled -> %s\n",
+                 best.setting.id.c_str(), best.mean_m2, r.sample.c_str(), best.runs.size(),
+                 best.stalled, (o.out_dir / "best.pl").c_str());
+  }
+  for (const experiment::FailedRun& f : r.failed) {
+    std::fprintf(stderr, "  failed: %s seed %llu (%s %d): %s\n", f.system.c_str(),
+                 static_cast<unsigned long long>(f.seed), f.signal ? "signal" : "exit",
+                 f.signal ? f.signal : f.exit_code, f.stderr_tail.c_str());
+  }
+  if (r.interrupted) return kExitInterrupted;
+  return r.failed.empty() ? kExitOk : kExitCheckFailed;
+}
+
+int runTable(const TableArgs& a) {
+  std::vector<experiment::ConditionRow> rows;
+  std::size_t failed = 0;
+  for (const std::string& dir : a.dirs) {
+    const experiment::ExperimentData d = experiment::mergeExperiments({fs::path(dir)});
+    fs::path p = fs::path(dir).lexically_normal();
+    if (p.filename().empty()) p = p.parent_path();
+    rows.push_back(experiment::conditionRow(p.filename().string(), d));
+    failed += d.failed.size();
+  }
+  const std::string md = experiment::conditionTableMarkdown(rows);
+  std::cout << md;
+  const auto write = [](const std::string& file, const std::string& text) {
+    std::ofstream out(file);
+    out << text;
+    if (!out) throw InputError(file, 0, "cannot write");
+  };
+  if (!a.out.empty()) write(a.out, md);
+  if (!a.csv.empty()) write(a.csv, experiment::conditionTableCsv(rows));
+  return failed == 0 ? kExitOk : kExitCheckFailed;
 }
 
 /// CLI11's PositiveNumber prints the whole double range on failure; say plainly what is expected.
@@ -174,6 +296,11 @@ void registerExperimentCommand(CLI::App& app, Runner& run) {
   e->add_option("--duration", args->duration_s, "simulated seconds per mission")
       ->check(positive(false))
       ->capture_default_str();
+  e->add_option("--hazard-scale", args->hazard_scale,
+                "every mission's ctxsar run --hazard-scale: stalls X times as likely and as slow "
+                "to escape (docs/simulation.md)")
+      ->check(positive(false))
+      ->capture_default_str();
   e->add_option("--seed", args->seed, "seed of run 1; run i uses seed S0 + i - 1")
       ->check(kNonNegativeInteger)
       ->capture_default_str();
@@ -192,8 +319,55 @@ void registerExperimentCommand(CLI::App& app, Runner& run) {
       "Exit codes: 0 success, 1 a merged run had failed, 2 bad input (e.g. shards with\n"
       "different world, rules or duration).");
   m->callback([&run, margs] { run = [margs] { return runMerge(*margs); }; });
-  e->callback([&run, args, m] {
-    if (m->parsed()) return;
+
+  auto sargs = std::make_shared<SweepArgs>();
+  auto* sw = e->add_subcommand(
+      "sweep",
+      "The strongest fixed baseline: every combination of --param values as a context-free rule "
+      "file, each run on the same seeds, ranked by the mean explored area at the last checkpoint");
+  sw->add_option("--param", sargs->params,
+                 "NAME=V1,V2,... a Table 2 parameter and the values to try (repeat for each "
+                 "parameter), e.g. --param max_speed=lowSpeed,mediumSpeed,highSpeed")
+      ->required();
+  sw->add_option("--runs", sargs->runs, "seeds per setting")
+      ->check(positive(true))
+      ->capture_default_str();
+  sw->add_option("--jobs", sargs->jobs, "missions at once (default: the number of cores)")
+      ->check(positive(true));
+  sw->add_option("--world", sargs->world, "world folder (default maps/german_open_2008)");
+  sw->add_option("--duration", sargs->duration_s, "simulated seconds per mission")
+      ->check(positive(false))
+      ->capture_default_str();
+  sw->add_option("--hazard-scale", sargs->hazard_scale, "as ctxsar experiment --hazard-scale")
+      ->check(positive(false))
+      ->capture_default_str();
+  sw->add_option("--seed", sargs->seed, "first seed; the settings all run seeds S0 ... S0 + N - 1")
+      ->check(kNonNegativeInteger)
+      ->capture_default_str();
+  sw->add_option("--out", sargs->out, "output folder")->capture_default_str();
+  sw->add_flag("--dry-run", sargs->dry_run,
+               "write and load the rule files, print the plan, run nothing");
+  sw->footer(
+      "Writes OUT/rules/<setting>.pl, OUT/runs/<setting>/seed-<n>/, sweep.csv, sweep_runs.csv,\n"
+      "sweep.md and best.pl. Resume: the same command again. Exit codes: 0 every run finished,\n"
+      "1 a run failed, 2 bad input (a generated file that does not load), 130 interrupted.");
+  sw->callback([&run, sargs] { run = [sargs] { return runSweep(*sargs); }; });
+
+  auto targs = std::make_shared<TableArgs>();
+  auto* tb = e->add_subcommand(
+      "table",
+      "One Markdown table over several experiment folders (one row each, labelled by the "
+      "folder's name): areas C and NC, difference, Welch p, stalls, victims, time to live");
+  tb->add_option("DIR", targs->dirs, "experiment output folders (each with summary.json and runs/)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  tb->add_option("--out", targs->out, "also write the Markdown table to this file");
+  tb->add_option("--csv", targs->csv, "also write the table as CSV to this file");
+  tb->footer("Exit codes: 0 success, 1 an experiment had failed runs, 2 bad input.");
+  tb->callback([&run, targs] { run = [targs] { return runTable(*targs); }; });
+
+  e->callback([&run, args, m, sw, tb] {
+    if (m->parsed() || sw->parsed() || tb->parsed()) return;
     run = [args] { return runExperiment(*args); };
   });
 }

@@ -24,6 +24,7 @@ struct RunArgs {
   double duration_s = 900.0;
   std::uint64_t seed = 1;
   double realtime = 0.0;
+  double hazard_scale = 1.0;
   std::string out;
 };
 
@@ -35,6 +36,7 @@ int runMission(const RunArgs& a) {
   o.duration_s = a.duration_s;
   o.seed = a.seed;
   o.realtime = a.realtime;
+  o.hazard_scale = a.hazard_scale;
   o.out_dir = a.out.empty() ? fs::path("out") / ("run-" + std::to_string(a.seed)) : fs::path(a.out);
   o.validate();  // bad options are bad input before Prolog starts
   context::PrologRuntime runtime;
@@ -69,6 +71,9 @@ void registerRunCommand(CLI::App& app, Runner& run) {
   r->add_option("--realtime", args->realtime,
                 "0: as fast as possible (default); X: paced at X simulated seconds per wall "
                 "second. The mission is the same either way (deterministic)");
+  r->add_option("--hazard-scale", args->hazard_scale,
+                "X > 0: stalls X times as likely and X times as slow to escape (docs/simulation.md; "
+                "default 1)");
   r->add_option("--out", args->out, "output folder (default out/run-<seed>)");
   r->callback([&run, args] { run = [args] { return runMission(*args); }; });
 }

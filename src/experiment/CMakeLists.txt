@@ -15,6 +15,9 @@ ctxsar_library(experiment
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 add_library(ctxsar_experiment_campaign STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/campaign.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/mission_runner.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/sweep.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/condition_table.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/report.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/figures.cpp)
 add_library(ctxsar::experiment_campaign ALIAS ctxsar_experiment_campaign)

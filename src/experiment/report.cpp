@@ -359,6 +359,7 @@ json summaryJson(const ExperimentData& data, const LillieforsOptions& options) {
   const ExperimentSettings& s = data.settings;
   j["settings"] = {{"world", s.world},           {"rules_context", s.rules_context},
                    {"rules_free", s.rules_free}, {"duration_s", s.duration_s},
+                   {"hazard_scale", s.hazard_scale},
                    {"seeds", s.seeds},           {"runs", s.seeds.size()},
                    {"shard", s.shard},           {"checkpoints_s", checkpoints}};
   json failed = json::array();
@@ -383,6 +384,8 @@ std::pair<ExperimentSettings, std::vector<FailedRun>> settingsFromSummary(
     s.rules_context = need(st, "rules_context", where).get<std::string>();
     s.rules_free = need(st, "rules_free", where).get<std::string>();
     s.duration_s = needNumber(st, "duration_s", where);
+    // Older summaries have no hazard scale: their missions ran at 1.
+    if (st.contains("hazard_scale")) s.hazard_scale = needNumber(st, "hazard_scale", where);
     s.seeds = need(st, "seeds", where).get<std::vector<std::uint64_t>>();
     if (st.contains("shard") && st["shard"].is_string()) s.shard = st["shard"];
     std::vector<FailedRun> failed;
@@ -444,6 +447,10 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
   out << "| context rules | `" << s.rules_context << "` |\n";
   out << "| context-free rules | `" << s.rules_free << "` |\n";
   out << "| mission duration | " << fixed(s.duration_s, 0) << " s |\n";
+  if (s.hazard_scale != 1.0) {
+    out << "| hazard scale | " << s.hazard_scale
+        << " (stalls this many times as likely and as slow to escape) |\n";
+  }
   out << "| seeds | " << s.seeds.size();
   if (!s.seeds.empty()) out << " (" << s.seeds.front() << " … " << s.seeds.back() << ")";
   out << " |\n";

@@ -175,6 +175,8 @@ void MissionOptions::validate() const {
     bad("the context period must be at least one S step");
   if (!(realtime >= 0.0) || !std::isfinite(realtime))
     bad("--realtime must be >= 0 (0: as fast as possible; X: X simulated seconds per second)");
+  if (!(hazard_scale > 0.0) || !std::isfinite(hazard_scale))
+    bad("--hazard-scale must be a positive number (1: the simulator as documented)");
 }
 
 std::string MissionSummary::toJson() const {
@@ -183,6 +185,7 @@ std::string MissionSummary::toJson() const {
   j["rules"] = rules;
   j["world"] = world;
   j["duration_s"] = duration_s;
+  j["hazard_scale"] = hazard_scale;
   j["end_time_s"] = end_time_s;
   json e = json::object();
   for (const auto& [t, a] : explored_m2) e[std::to_string(t)] = a;
@@ -311,6 +314,7 @@ void Mission::Impl::load() {
 
   sim::SimOptions so;
   so.dt_s = opt.s_step_s;
+  so.hazard_scale = opt.hazard_scale;
   sim = std::make_unique<sim::Simulator>(*world, so, opt.seed);
 
   const auto& g = world->geometry();
@@ -654,6 +658,7 @@ MissionSummary Mission::run() {
   sum.rules = m.opt.rules_file.string();
   sum.world = m.opt.world_dir.string();
   sum.duration_s = m.opt.duration_s;
+  sum.hazard_scale = m.opt.hazard_scale;
 
   const double dt = m.opt.s_step_s;
   const long steps = std::lround(m.opt.duration_s / dt);

@@ -47,6 +47,18 @@ ctxsar_cli_test(experiment_missing_rules 2 ARGS experiment --rules-free tests/da
 ctxsar_cli_test(experiment_merge_without_dirs 2 ARGS experiment merge --out ${CMAKE_CURRENT_BINARY_DIR}/merge_none)
 ctxsar_cli_test(experiment_merge_not_an_experiment 2 ARGS experiment merge tests/data --out ${CMAKE_CURRENT_BINARY_DIR}/merge_bad
   STDERR_HAS "no experiment summary")
+ctxsar_cli_test(experiment_bad_hazard_scale 2 ARGS experiment --hazard-scale -1 STDERR_HAS "expected a positive number")
+ctxsar_cli_test(run_bad_hazard_scale 2 ARGS run --world tests/data/worlds/small --hazard-scale 0
+  --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_hazard STDERR_HAS "--hazard-scale must be a positive number")
+ctxsar_cli_test(experiment_sweep_without_param 2 ARGS experiment sweep STDERR_HAS "--param is required")
+ctxsar_cli_test(experiment_sweep_bad_param 2 ARGS experiment sweep --param max_speed
+  --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad STDERR_HAS "--param expects NAME=V1,V2")
+ctxsar_cli_test(experiment_sweep_value_outside_domain 2 ARGS experiment sweep --param max_speed=warpSpeed
+  --dry-run --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_warp STDERR_HAS "warpSpeed.pl: a generated sweep setting does not load")
+ctxsar_cli_test(experiment_sweep_dry_run 0 ARGS experiment sweep --param max_speed=lowSpeed,highSpeed
+  --param motion_planner=coarsePlanner,finePlanner --dry-run --world tests/data/worlds/small
+  --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_dry STDOUT_HAS "sweep: 4 settings x 4 seeds = 16 missions \\(dry run")
+ctxsar_cli_test(experiment_table_not_an_experiment 2 ARGS experiment table tests/data STDERR_HAS "no experiment summary")
 add_test(NAME cli_experiment_campaign
   COMMAND ${CMAKE_COMMAND} -DCTXSAR=$<TARGET_FILE:ctxsar> -DWORKDIR=${PROJECT_SOURCE_DIR}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/experiment_campaign -P ${CMAKE_CURRENT_SOURCE_DIR}/experiment_campaign.cmake)

@@ -94,4 +94,28 @@ ctxsar(2 experiment merge ${OUT}/shard1 ${OUT}/failing --out ${OUT}/bad_merge)
 if(NOT last_err MATCHES "cannot merge: context-free rules differs")
   message(FATAL_ERROR "merge error does not say what differs:\n${last_err}")
 endif()
+# 6. One table over experiments (the sensitivity study).
+execute_process(COMMAND ${CTXSAR} experiment table ${OUT}/full ${OUT}/merged --csv ${OUT}/table.csv
+                WORKING_DIRECTORY ${WORKDIR} RESULT_VARIABLE rc OUTPUT_VARIABLE table ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT table MATCHES "\n\\| full \\| `tests/data/worlds/small` \\| 1 \\| 2 \\+ 2 \\|"
+   OR NOT table MATCHES "\n\\| merged \\|")
+  message(FATAL_ERROR "experiment table: exit ${rc}\n${table}\n${err}")
+endif()
+expect_lines(${OUT}/table.csv 3)
+
+# 7. A tiny sweep through the real binary, at another hazard scale: the generated rule files
+# load, each mission ran with the scale, the outputs are there.
+ctxsar(0 experiment sweep --param max_speed=lowSpeed,highSpeed --runs 1 --jobs 2
+       --world tests/data/worlds/small --duration 20 --hazard-scale 1.5 --out ${OUT}/sweep)
+expect_files(${OUT}/sweep sweep.csv sweep_runs.csv sweep.md best.pl rules/lowSpeed.pl
+  rules/highSpeed.pl runs/lowSpeed/seed-1/summary.json runs/highSpeed/seed-1/summary.json)
+expect_lines(${OUT}/sweep/sweep.csv 3)
+file(READ ${OUT}/sweep/runs/highSpeed/seed-1/summary.json child)
+string(JSON scale GET "${child}" hazard_scale)
+if(NOT scale EQUAL 1.5)
+  message(FATAL_ERROR "the sweep's mission ran at hazard scale ${scale}, not 1.5")
+endif()
+if(NOT last_err MATCHES "sweep: 2 settings, 2/2 runs done")
+  message(FATAL_ERROR "sweep's last line:\n${last_err}")
+endif()
 file(REMOVE_RECURSE ${OUT})

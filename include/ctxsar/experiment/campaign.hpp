@@ -7,6 +7,7 @@
 ///
 /// A Campaign is used from one thread. It spawns and reaps only its own children (by pid).
 
+#include <ctxsar/experiment/mission_runner.hpp>
 #include <ctxsar/experiment/report.hpp>
 
 #include <atomic>
@@ -27,18 +28,19 @@ struct CampaignOptions {
   std::filesystem::path rules_context;
   std::filesystem::path rules_free;
   double duration_s = 900.0;  ///< simulated seconds per mission
+  double hazard_scale = 1.0;  ///< `ctxsar run --hazard-scale` of every mission (> 0)
   std::uint64_t first_seed = 1;
   std::filesystem::path out_dir;
   std::size_t shard_index = 1;  ///< 1-based shard I of shard_count
   std::size_t shard_count = 1;
-  /// The binary run as `<executable> run --world ... --rules ... --duration ... --seed ... --out
-  /// ...` (the ctxsar command itself: /proc/self/exe).
+  /// The binary run as `<executable> run --world ... --rules ... --duration ... --hazard-scale ...
+  /// --seed ... --out ...` (the ctxsar command itself: /proc/self/exe).
   std::filesystem::path executable;
   /// Extra arguments put before "run" (tests use a wrapper); normally empty.
   std::vector<std::string> executable_prefix_args;
 
-  /// @throws ctxsar::InputError when runs, jobs or the shard are out of range, the duration is not
-  ///         positive, or the world folder or a rule file does not exist.
+  /// @throws ctxsar::InputError when runs, jobs or the shard are out of range, the duration or the
+  ///         hazard scale is not positive, or the world folder or a rule file does not exist.
   void validate() const;
 };
 
@@ -60,16 +62,6 @@ struct PlannedRun {
 /// The missions of this shard, pair by pair (context, then context-free, for each seed).
 std::vector<PlannedRun> planRuns(const CampaignOptions& options);
 
-/// Progress after each change: finished (including those already done), running, total, and the
-/// estimated seconds left (negative while unknown).
-struct Progress {
-  std::size_t done = 0;
-  std::size_t failed = 0;
-  std::size_t running = 0;
-  std::size_t total = 0;
-  double eta_s = -1.0;
-};
-
 /// What happened.
 struct CampaignResult {
   ExperimentData data;       ///< the finished runs of this shard, the failures, the settings
@@ -90,7 +82,7 @@ class Campaign {
   /// are reaped, and their folders stay unfinished. `on_progress` is called after every start and
   /// end. Writes OUT/campaign.json (the settings) first.
   /// @throws ctxsar::InputError when OUT/campaign.json exists with other settings (world, rules,
-  ///         duration), or a folder cannot be created or a child cannot be spawned.
+  ///         duration, hazard scale), or a folder cannot be created or a child cannot be spawned.
   CampaignResult run(const std::atomic<bool>& stop,
                      const std::function<void(const Progress&)>& on_progress = {});
 
@@ -100,11 +92,8 @@ class Campaign {
   CampaignOptions options_;
 };
 
-/// True when `dir`/summary.json exists and reads as a run summary.
-bool runFinished(const std::filesystem::path& dir);
-
 /// Combines the outputs of several experiments (shards) into one: their settings must agree on
-/// world, rules and duration; runs are read from each DIR/runs/<system>/seed-<n>/summary.json,
+/// world, rules, duration and hazard scale; runs are read from each DIR/runs/<system>/seed-<n>/summary.json,
 /// failures from each DIR/summary.json (a failure another shard finished is dropped).
 /// @throws ctxsar::InputError when a folder lacks summary.json or the settings disagree (the
 ///         message names both folders and the setting).

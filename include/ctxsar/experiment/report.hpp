@@ -64,12 +64,13 @@ struct FailedRun {
 };
 
 /// What the experiment was asked to do (recorded in summary.json "settings"; shards must agree
-/// on world, rules and duration to be merged).
+/// on world, rules, duration and hazard scale to be merged).
 struct ExperimentSettings {
   std::string world;
   std::string rules_context;
   std::string rules_free;
   double duration_s = 900.0;
+  double hazard_scale = 1.0;         ///< `ctxsar run --hazard-scale` of every mission
   std::vector<std::uint64_t> seeds;  ///< the seeds this output covers, ascending
   std::string shard;                 ///< "I/N", or "" for a whole experiment or a merge
 };

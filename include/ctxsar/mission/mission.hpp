@@ -34,6 +34,9 @@ struct MissionOptions {
   /// stepped in simulated time on run()'s thread, so the mission is the same (deterministic);
   /// a loop that cannot keep the pace just runs late. validate() refuses X < 0.
   double realtime = 0.0;
+  /// sim::SimOptions::hazard_scale: stalls this many times as likely and as hard to escape (the
+  /// sensitivity study, docs/experiments.md). validate() refuses X <= 0.
+  double hazard_scale = 1.0;
   std::filesystem::path out_dir;  ///< empty: nothing is written
   /// Throws ctxsar::InputError naming the first bad field.
   void validate() const;
@@ -79,6 +82,7 @@ struct MissionSummary {
   std::string rules;
   std::string world;
   double duration_s = 0.0;
+  double hazard_scale = 1.0;  ///< MissionOptions::hazard_scale
   double end_time_s = 0.0;  ///< when the loop stopped (duration, or the robot's end)
   /// Known area of the robot's map (m²) at the checkpoints 300, 600, 900 s that the mission
   /// reached or outlived (a dead robot's map stays as it was).

@@ -157,6 +157,11 @@ struct SimOptions {
   double escape_min_v_mps = 0.02;        ///< below this and escape_min_omega_radps: no attempt
   double escape_min_omega_radps = 0.05;
   double stall_unsolvable_after_s = 60.0;
+  /// The sensitivity study's one knob (docs/simulation.md, "The hazard scale"): stall onsets are
+  /// this many times as likely (multiplies stall_rate_per_s) and escapes this many times as slow
+  /// (divides escape_rate_per_s). 1 is the simulator as documented; > 0. The same for every rule
+  /// set: it never depends on what drives the robot.
+  double hazard_scale = 1.0;
 
   /// Throws ctxsar::LogicError naming the first field out of range.
   void validate() const;

@@ -8,6 +8,12 @@ if(TARGET ctxsar_experiment)
     LINKS ctxsar::experiment_campaign)
   ctxsar_test(experiment_campaign_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.cpp
     LINKS ctxsar::experiment_campaign)
+  ctxsar_test(experiment_condition_table_test
+    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/condition_table_test.cpp LINKS ctxsar::experiment_campaign)
+  if(TARGET ctxsar_context)
+    ctxsar_test(experiment_sweep_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.cpp
+      LINKS ctxsar::experiment_campaign ctxsar::context)
+  endif()
   if(TARGET ctxsar)
     ctxsar_test(experiment_stats_cli_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/stats_cli_test.cpp
       LINKS nlohmann_json::nlohmann_json)

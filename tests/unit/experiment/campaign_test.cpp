@@ -150,6 +150,43 @@ TEST_F(CampaignTest, ResumeWithOtherSettingsIsRefused) {
   }
 }
 
+TEST_F(CampaignTest, HazardScaleReachesEveryMissionAndGuardsTheFolder) {
+  const std::atomic<bool> stop{false};
+  CampaignOptions o = options(1);
+  o.hazard_scale = 0.5;
+  const CampaignResult r = Campaign(o).run(stop);
+  EXPECT_EQ(r.data.settings.hazard_scale, 0.5);
+  std::ifstream in(dir_ / "out" / "runs" / "context_free" / "seed-1" / "summary.json");
+  const std::string child((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(child.find("\"hazard_scale\": 0.5"), std::string::npos) << child;
+  EXPECT_EQ(summaryJson(r.data)["settings"]["hazard_scale"], 0.5);
+  o.hazard_scale = 1.0;
+  try {
+    Campaign(o).run(stop);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("hazard_scale"), std::string::npos) << e.what();
+  }
+  o.hazard_scale = 0.0;
+  EXPECT_THROW(Campaign{o}, InputError);
+}
+
+TEST_F(CampaignTest, AFolderWithoutAHazardScaleResumesAtScaleOne) {
+  const std::atomic<bool> stop{false};
+  fs::create_directories(dir_ / "out");
+  // campaign.json as ctxsar wrote it before the hazard scale existed.
+  std::ofstream(dir_ / "out" / "campaign.json")
+      << nlohmann::json{{"world", (dir_ / "world").lexically_normal().string()},
+                        {"rules_context", (dir_ / "context.pl").lexically_normal().string()},
+                        {"rules_free", (dir_ / "free.pl").lexically_normal().string()},
+                        {"duration_s", 300.0}}
+             .dump();
+  EXPECT_EQ(Campaign(options(1)).run(stop).data.context.size(), 1u);
+  CampaignOptions o = options(1);
+  o.hazard_scale = 1.5;
+  EXPECT_THROW(Campaign(o).run(stop), InputError);
+}
+
 TEST_F(CampaignTest, FailedChildrenAreRecordedWithStatusAndStderr) {
   const std::atomic<bool> stop{false};
   const CampaignResult r = Campaign(options(2, "fail.pl")).run(stop);
@@ -226,6 +263,18 @@ TEST_F(CampaignTest, MergeOfShardsHoldsEveryRunAndRefusesOtherSettings) {
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("duration differs"), std::string::npos) << e.what();
+  }
+  outs.pop_back();
+  CampaignOptions harder = options(2);
+  harder.hazard_scale = 1.5;
+  harder.out_dir = dir_ / "harder";
+  writeOutputs(Campaign(harder).run(stop).data, harder.out_dir, {.monte_carlo_samples = 1000});
+  outs.push_back(harder.out_dir);
+  try {
+    mergeExperiments(outs);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("hazard scale differs"), std::string::npos) << e.what();
   }
   EXPECT_THROW(mergeExperiments({dir_ / "world"}), InputError);  // no summary.json
 }

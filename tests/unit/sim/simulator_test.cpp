@@ -456,6 +456,55 @@ TEST(Simulator, AnEventBlocksAPassageAtItsTime) {
   EXPECT_LT(after, 3.0);
 }
 
+TEST(Simulator, HazardScaleMakesStallsLikelierAndEscapesSlower) {
+  WorldSpec s;
+  s.w_m = 30.0;
+  s.roughness = uniformRoughness(0.5);
+  const World w = makeWorld(s);
+  auto options = [](double scale) {
+    SimOptions o = fastOptions();
+    o.hazard_scale = scale;
+    return o;
+  };
+  // Onset: the same seed draws the same numbers until its first stall, and a higher rate turns
+  // a draw into a stall sooner: per seed, the first stall comes no later at a higher scale.
+  auto firstStall = [&](double scale, std::uint64_t seed) {
+    Simulator sim(w, options(scale), 1000 + seed);
+    for (int k = 0; k < 100 && sim.stalls().empty(); ++k) sim.step({0.5, 0.0});
+    return sim.stalls().empty() ? 1e9 : sim.stalls().front().start_s;
+  };
+  int half = 0, one = 0, more = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const double a = firstStall(0.5, seed), b = firstStall(1.0, seed), c = firstStall(1.5, seed);
+    EXPECT_LE(c, b) << "seed " << seed;
+    EXPECT_LE(b, a) << "seed " << seed;
+    half += a < 1e9;
+    one += b < 1e9;
+    more += c < 1e9;
+  }
+  EXPECT_GT(one, half + 10);  // expected ~24, ~44, ~63 of 200
+  EXPECT_GT(more, one + 10);
+  // Escape: the fine manoeuvre of the test above frees fewer robots within 3 s at scale 3.
+  auto escapes = [&](double scale) {
+    WorldSpec r = s;
+    r.w_m = 40.0;
+    r.roughness = uniformRoughness(1.0);
+    const World rough = makeWorld(r);
+    int n = 0;
+    for (std::uint64_t seed = 0; seed < 200; ++seed) {
+      Simulator sim(rough, options(scale), 5000 + seed);
+      while (!sim.stalled() && sim.time() < 60.0) sim.step({1.5, 0.0});
+      for (int k = 0; k < 30 && sim.stalled(); ++k)
+        sim.step({(k / 2) % 2 ? 0.15 : -0.15, (k / 2) % 2 ? 0.4 : -0.4});
+      n += sim.alive() && !sim.stalled();
+    }
+    return n;
+  };
+  EXPECT_GT(escapes(1.0), escapes(3.0) + 20);
+  EXPECT_THROW(Simulator(w, options(0.0), 1), LogicError);
+  EXPECT_THROW(Simulator(w, options(-1.0), 1), LogicError);
+}
+
 TEST(Simulator, RejectsBadOptionsAndCommands) {
   const World w = makeWorld(WorldSpec{});
   SimOptions o;

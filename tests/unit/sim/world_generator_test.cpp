@@ -294,6 +294,48 @@ TEST(WorldGenerator, FlipFractionControlsAgreement) {
   EXPECT_EQ(agree, known);
 }
 
+TEST(WorldGenerator, FlipFractionChangesOnlyTheAprioriZonesAndIsDeterministic) {
+  // The sensitivity study's a priori accuracy: the same seed at another flip fraction is the same
+  // world (the flips are the generator's last draws) with another a priori map.
+  auto generate = [](double flip, std::uint64_t seed) {
+    WorldGeneratorOptions o;
+    o.size_m = 100.0;
+    o.seed = seed;
+    o.apriori_flip_fraction = flip;
+    return WorldGenerator(o).generate();
+  };
+  auto agreement = [](const GeneratedWorld& g) {
+    int known = 0, agree = 0;
+    for (double y = 0; y < 100.0; y += 2.0)
+      for (double x = 0; x < 100.0; x += 2.0) {
+        const Mobility m = WorldGenerator::trueMobility(g.world, x, y, 2.0);
+        const VictimDifficulty v = WorldGenerator::trueVictimDifficulty(g.world, x, y, 2.0);
+        if (m == Mobility::Unknown) continue;
+        known += 2;
+        agree += (g.apriori.mobilityAt(x + 1.0, y + 1.0) == m) +
+                 (g.apriori.victimsAt(x + 1.0, y + 1.0) == v);
+      }
+    return static_cast<double>(agree) / known;
+  };
+  const GeneratedWorld exact = generate(0.0, 5), usual = generate(0.15, 5),
+                       noisy = generate(0.45, 5), again = generate(0.45, 5),
+                       other_seed = generate(0.45, 6);
+  for (const GeneratedWorld* g : {&usual, &noisy}) {
+    EXPECT_EQ(g->world.walls().data, exact.world.walls().data);
+    EXPECT_EQ(g->world.terrain().roughness->data, exact.world.terrain().roughness->data);
+    EXPECT_EQ(g->world.terrain().holes->data, exact.world.terrain().holes->data);
+    ASSERT_EQ(g->world.victims().size(), exact.world.victims().size());
+    EXPECT_EQ(g->apriori.occupancy().data, exact.apriori.occupancy().data);
+  }
+  EXPECT_DOUBLE_EQ(agreement(exact), 1.0);
+  EXPECT_NEAR(agreement(usual), 0.85, 0.04);
+  EXPECT_NEAR(agreement(noisy), 0.55, 0.05);
+  EXPECT_NE(noisy.apriori.mobility().data, usual.apriori.mobility().data);
+  EXPECT_EQ(noisy.apriori.mobility().data, again.apriori.mobility().data);
+  EXPECT_EQ(noisy.apriori.victims().data, again.apriori.victims().data);
+  EXPECT_NE(noisy.apriori.mobility().data, other_seed.apriori.mobility().data);
+}
+
 TEST(WorldGenerator, RejectsBadOptions) {
   auto bad = [](auto edit) {
     WorldGeneratorOptions o;
