@@ -36,6 +36,10 @@ if(CTXSAR_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+if(CTXSAR_FUZZ)                         # libFuzzer targets: cmake/CtxsarSanitizers.cmake
+  add_subdirectory(tests/fuzz)
+endif()
+
 if(CTXSAR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests/bench)

@@ -1,9 +1,13 @@
-# Helpers shared by every ctxsar target: warnings and the language level, per target.
+# Helpers shared by every ctxsar target: warnings, the language level and (when asked for) the
+# sanitizers, per target.
+include(${CMAKE_CURRENT_LIST_DIR}/CtxsarSanitizers.cmake)
+
 function(ctxsar_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
   endif()
+  ctxsar_sanitize(${target})
 endfunction()
 
 # ctxsar_library(NAME layer SOURCES ... PUBLIC_LINKS ... PRIVATE_LINKS ...)

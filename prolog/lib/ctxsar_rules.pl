@@ -143,19 +143,34 @@ load_rule_file(File, M, Diags) :-
 load_rule_file(File, Options, M, Diags) :-
     (   memberchk(trusted(true), Options) -> Trusted = true ; Trusted = false ),
     new_rule_module(File, M),
-    catch(( read_file_to_codes(File, Codes0, []),
+    catch(( check_file_size(File),
+            read_file_to_codes(File, Codes0, []),
             bang_equal(Codes0, Codes),
             setup_call_cleanup(
                 open_codes_stream(Codes, S),
                 read_terms(S, M, File, Items),
                 close(S)) ),
           E,
-          ( message_string(E, Msg), Items = [item(0, error(Msg))] )),
+          ( (   E = ctxsar_error(Msg) -> true ; message_string(E, Msg) ),
+            Items = [item(0, error(Msg))] )),
     compile_items(Items, M, Trusted, Diags0),
     msort(Diags0, Sorted),
     maplist(diag_of, Sorted, Diags).
 
 diag_of(d(Line, Sev, Msg), diag(Sev, Line, Msg)).
+
+%   A rule file is read into memory whole: one far larger than any rule set (the shipped
+%   context.pl is 7 kB) is refused before reading, so that a wrong path (a log, a map image)
+%   cannot exhaust Prolog's stacks.
+max_rule_file_bytes(4000000).
+
+check_file_size(File) :-
+    max_rule_file_bytes(Max),
+    (   exists_file(File), size_file(File, Size), Size > Max
+    ->  format(string(Msg), "the file is ~D bytes; a rule file may hold at most ~D bytes", [Size, Max]),
+        throw(ctxsar_error(Msg))
+    ;   true
+    ).
 
 new_rule_module(File, M) :-
     flag(ctxsar_rule_module, N, N+1),
@@ -237,6 +252,8 @@ syntax_message(operator_expected, "operator expected (a missing comma, or an unk
 syntax_message(end_of_clause, "unexpected end of clause") :- !.
 syntax_message(end_of_clause_expected, "end of clause expected (a missing full stop?)") :- !.
 syntax_message(end_of_file, "unexpected end of file (a missing full stop after the last clause?)") :- !.
+syntax_message(end_of_file_in_quoted(Q), Text) :- !,
+    format(string(Text), "unterminated quoted text: the ~w opened in this clause is never closed", [Q]).
 syntax_message(What, Text) :- format(string(Text), "~w", [What]).
 
 message_string(E, Msg) :-

@@ -175,7 +175,7 @@ void Replayer::replayLine(std::string_view text, const std::string& source, int 
     json whole;
     try {
       whole = json::parse(text.begin(), text.end());
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e999
       std::string what = e.what();
       if (auto pos = what.find("parse error"); pos != std::string::npos) what = what.substr(pos);
       return InputError(source, line_no,
@@ -199,7 +199,7 @@ void Replayer::replayLine(std::string_view text, const std::string& source, int 
   try {
     const std::string_view d = values->at("decisions");
     decisions = json::parse(d.begin(), d.end());
-  } catch (const json::parse_error&) {
+  } catch (const json::exception&) {
     throw malformed();
   }
 

@@ -210,6 +210,16 @@ ContextSnapshot parseSnapshot(std::string_view text, std::string_view source,
     std::string what = e.what();
     if (auto pos = what.find("parse error"); pos != std::string::npos) what = what.substr(pos);
     throw InputError(std::string(source), lineOfByte(text, e.byte > 0 ? e.byte - 1 : 0), "malformed JSON: " + what);
+  } catch (const json::out_of_range& e) {
+    // A number beyond double's range ("1e999"): nlohmann names the literal but not its offset.
+    std::string what = e.what();
+    int line = 0;
+    if (auto q = what.find('\''); q != std::string::npos) {
+      const std::string literal = what.substr(q + 1, what.rfind('\'') - q - 1);
+      if (auto at = text.find(literal); !literal.empty() && at != std::string_view::npos) line = lineOfByte(text, at);
+    }
+    if (auto pos = what.find("number overflow"); pos != std::string::npos) what = what.substr(pos);
+    throw InputError(std::string(source), line, "malformed JSON: " + what + " (expected a number within double's range)");
   }
   Reader r(source, text);
   if (!doc.is_object()) r.fail("/", "expected a JSON object {\"time\": ..., \"robot_pose\": ..., \"map\": ...}");

@@ -99,3 +99,48 @@ add_test(NAME cli_replay_mission
   COMMAND ${CMAKE_COMMAND} -DCTXSAR=$<TARGET_FILE:ctxsar> -DWORKDIR=${PROJECT_SOURCE_DIR}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/replay_mission -P ${CMAKE_CURRENT_SOURCE_DIR}/replay_mission.cmake)
 set_tests_properties(cli_replay_mission PROPERTIES TIMEOUT 300)
+
+# The bad-input corpus through the command line (docs/reliability.md): every refused rule file of
+# tests/data/rules/bad/ is a lint failure (exit 1) naming file:line; evaluation that runs away or
+# raises, bad snapshots and bad worlds are bad input (exit 2) naming the file and what was expected.
+file(GLOB bad_rule_files RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/rules/bad/*.pl)
+foreach(f ${bad_rule_files})
+  get_filename_component(stem ${f} NAME_WE)
+  file(STRINGS ${PROJECT_SOURCE_DIR}/${f} lines)
+  set(first 0)
+  set(n 0)
+  foreach(l IN LISTS lines)      # the first line with a "% expect:" marker
+    math(EXPR n "${n} + 1")
+    if(first EQUAL 0 AND l MATCHES "% expect: ")
+      set(first ${n})
+    endif()
+  endforeach()
+  ctxsar_cli_test(lint_bad_${stem} 1 ARGS rules lint ${f} STDERR_HAS "${f}:${first}: ")
+  ctxsar_cli_test(eval_bad_${stem} 2 ARGS rules eval --rules ${f} --snapshot maps/example/snapshot_minimal.json
+    STDERR_HAS "${f}:${first}: .*does not validate")
+endforeach()
+ctxsar_cli_test(eval_rule_loops 2 ARGS rules eval --rules tests/data/rules/loop.pl --snapshot maps/example/snapshot_minimal.json
+  STDERR_HAS "loop.pl:4: .*inferences")
+ctxsar_cli_test(eval_rule_recurses 2 ARGS rules eval --rules tests/data/rules/recursion.pl --snapshot maps/example/snapshot_minimal.json
+  STDERR_HAS "recursion.pl:3: ")
+set(snaps tests/data/snapshots)
+ctxsar_cli_test(eval_snapshot_malformed 2 ARGS rules eval --rules prolog/rules/context.pl --snapshot ${snaps}/malformed.json
+  STDERR_HAS "malformed.json:4: malformed JSON")
+ctxsar_cli_test(eval_snapshot_truncated 2 ARGS rules eval --rules prolog/rules/context.pl --snapshot ${snaps}/truncated.json
+  STDERR_HAS "truncated.json:4: malformed JSON")
+ctxsar_cli_test(eval_snapshot_type_confused 2 ARGS rules eval --rules prolog/rules/context.pl --snapshot ${snaps}/type_confused.json
+  STDERR_HAS "type_confused.json:4: /detections/0/id: expected an integer")
+ctxsar_cli_test(eval_snapshot_pose_object 2 ARGS rules eval --rules prolog/rules/context.pl --snapshot ${snaps}/pose_object.json
+  STDERR_HAS "pose_object.json:3: /robot_pose: expected an array of 3")
+ctxsar_cli_test(eval_snapshot_huge_number 2 ARGS rules eval --rules prolog/rules/context.pl --snapshot ${snaps}/huge_number.json
+  STDERR_HAS "huge_number.json:1: ")
+ctxsar_cli_test(eval_snapshot_bad_map 2 ARGS rules eval --rules prolog/rules/context.pl --snapshot ${snaps}/bad_map.json
+  STDERR_HAS "nan_origin.yaml:3: .*finite")
+ctxsar_cli_test(run_world_truncated_walls 2 ARGS run --world tests/data/worlds/cli_truncated_walls --duration 1
+  STDERR_HAS "truncated.pgm: .*truncated")
+ctxsar_cli_test(run_world_nan_origin 2 ARGS run --world tests/data/worlds/cli_nan_origin --duration 1
+  STDERR_HAS "cli_nan_origin/world.yaml:5: .*finite")
+ctxsar_cli_test(run_world_not_an_image 2 ARGS run --world tests/data/worlds/cli_not_an_image --duration 1
+  STDERR_HAS "not_an_image.txt: .*not a readable image")
+ctxsar_cli_test(run_bad_rules 2 ARGS run --world tests/data/worlds/small --rules tests/data/rules/bad/halt.pl --duration 1
+  STDERR_HAS "halt.pl:2: unsafe call of halt")

@@ -4,3 +4,4 @@ target_include_directories(context_reasoner_test PRIVATE ${PROJECT_SOURCE_DIR}/t
 ctxsar_test(context_hardcoded_equivalence_test SOURCES hardcoded_equivalence_test.cpp LINKS ctxsar::context)
 target_include_directories(context_hardcoded_equivalence_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 ctxsar_test(context_replay_test SOURCES replay_test.cpp LINKS ctxsar::context nlohmann_json::nlohmann_json)
+ctxsar_test(context_bad_rules_test SOURCES bad_rules_test.cpp LINKS ctxsar::context)

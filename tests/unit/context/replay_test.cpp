@@ -230,6 +230,13 @@ TEST(Replay, MalformedLinesNameWhatWasExpected) {
   EXPECT_TRUE(contains(errorOf(withSnapshot("robot_pose", {1.0, 2.0})),
                        "/snapshot/robot_pose: expected an array of 3 elements, got 2"));
   EXPECT_TRUE(contains(errorOf(withSnapshot("time", "soon")), "/snapshot/time: expected a number"));
+  // Numbers beyond double's range (found by fuzz_snapshot) are malformed JSON, in either half.
+  auto overflow = lines[2];
+  overflow.replace(overflow.find("\"time\":") + 7, 0, "1e999, \"x\": ");
+  EXPECT_TRUE(contains(errorOf(overflow), "malformed JSON")) << errorOf(overflow);
+  auto decisionsOverflow = record.dump();
+  decisionsOverflow.replace(decisionsOverflow.find("\"decisions\":{") + 13, 0, "\"n\": 1e999, ");
+  EXPECT_TRUE(contains(errorOf(decisionsOverflow), "malformed JSON")) << errorOf(decisionsOverflow);
 
   auto withoutDecision = record;
   withoutDecision["decisions"].erase("max_speed");

@@ -89,6 +89,14 @@ TEST(SnapshotJson, TruncatedJsonIsAnError) {
   EXPECT_NE(errorOf("").find("malformed JSON"), std::string::npos);
 }
 
+// Found by fuzz_snapshot (docs/reliability.md): nlohmann reports a number beyond double's range
+// as out_of_range, not parse_error, and it escaped the reader.
+TEST(SnapshotJson, ANumberOutOfRangeIsMalformedJsonNamingItsLine) {
+  const std::string e = errorOf("{\"time\": 1,\n \"robot_pose\": [1, 2, 1e999],\n \"map\": \"x\"}");
+  EXPECT_NE(e.find("test.json:2: malformed JSON: number overflow"), std::string::npos) << e;
+  EXPECT_NE(errorOf("{\"tims\": [2222222222222222222222e55555555]}").find("malformed JSON"), std::string::npos);
+}
+
 TEST(SnapshotJson, MissingRequiredKeysAreNamed) {
   EXPECT_NE(errorOf(R"({"robot_pose": [1, 2, 3], "map": "x"})").find("/time: missing required key"), std::string::npos);
   EXPECT_NE(errorOf(R"({"time": 1, "map": "x"})").find("/robot_pose: missing"), std::string::npos);
