@@ -131,7 +131,7 @@ ctxsar_cli_test(eval_snapshot_truncated 2 ARGS rules eval --rules prolog/rules/c
 ctxsar_cli_test(eval_snapshot_type_confused 2 ARGS rules eval --rules prolog/rules/context.pl --snapshot ${snaps}/type_confused.json
   STDERR_HAS "type_confused.json:4: /detections/0/id: expected an integer")
 ctxsar_cli_test(eval_snapshot_pose_object 2 ARGS rules eval --rules prolog/rules/context.pl --snapshot ${snaps}/pose_object.json
-  STDERR_HAS "pose_object.json:3: /robot_pose: expected an array of 3")
+  STDERR_HAS "pose_object.json:3: /robot_pose: expected an array, got {")
 ctxsar_cli_test(eval_snapshot_huge_number 2 ARGS rules eval --rules prolog/rules/context.pl --snapshot ${snaps}/huge_number.json
   STDERR_HAS "huge_number.json:1: ")
 ctxsar_cli_test(eval_snapshot_bad_map 2 ARGS rules eval --rules prolog/rules/context.pl --snapshot ${snaps}/bad_map.json
