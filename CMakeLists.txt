@@ -21,7 +21,7 @@ set(CTXSAR_SOURCE_PROLOG_DIR "${PROJECT_SOURCE_DIR}/prolog")
 set(CTXSAR_INSTALL_PROLOG_DIR "${CMAKE_INSTALL_FULL_DATADIR}/ctxsar/prolog")
 
 add_subdirectory(src/core)
-foreach(layer world context experiment robot mission)
+foreach(layer world context experiment robot mission scenario)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})
   endif()

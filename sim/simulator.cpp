@@ -122,8 +122,10 @@ struct Simulator::Impl {
   std::vector<std::uint8_t> hole;
   std::vector<Victim> victims;
   std::vector<CommStation> stations;
-  std::vector<BlockEvent> events;
+  std::vector<SimEvent> events;  // the world's and the injected ones, by time (stable)
   std::size_t next_event = 0;
+  std::vector<SimEvent> fired;
+  std::optional<double> jam_until_s;  // a stall event holds the wheels until then
 
   std::mt19937_64 rng;
   std::normal_distribution<double> normal{0.0, 1.0};
@@ -147,7 +149,7 @@ struct Simulator::Impl {
   std::map<int, std::vector<double>> viewpoints;  // target id -> bearings (target to robot)
   StepOutput out;
 
-  Impl(const World& w, SimOptions opt, std::uint64_t seed)
+  Impl(const World& w, SimOptions opt, std::uint64_t seed, std::vector<SimEvent> injected)
       : o((opt.validate(), opt)), photo(opt.photo), g(w.geometry()), rng(seed) {
     const std::size_t n = static_cast<std::size_t>(g.width) * g.height;
     block.assign(n, kFree);
@@ -167,7 +169,13 @@ struct Simulator::Impl {
     }
     victims = w.victims();
     stations = w.commStations();
-    events = w.events();
+    for (const auto& b : w.events()) events.push_back(fromBlockEvent(b));
+    for (auto& e : injected) {
+      e.validate();
+      events.push_back(std::move(e));
+    }
+    std::stable_sort(events.begin(), events.end(),
+                     [](const SimEvent& a, const SimEvent& b) { return a.at_s < b.at_s; });
     pose = {w.start().x_m, w.start().y_m, wrap(w.start().yaw_rad)};
     odom = pose;
     next_fp_id = static_cast<int>(victims.size());
@@ -265,9 +273,73 @@ struct Simulator::Impl {
     return cast(x0, y0, 0.0, std::atan2(y1 - y0, x1 - x0), 0.0, d, false).kind == RayKind::kMiss;
   }
 
+  const Victim* victimById(int id) const {
+    for (const auto& v : victims)
+      if (v.id == id) return &v;
+    return nullptr;
+  }
+
+  /// A fault of this type whose window covers time t (see SimEvent::activeAt).
+  bool faultAt(SimEventType type, double t, unsigned sensors = kSensorAll) const {
+    for (const auto& e : events) {
+      if (e.at_s > t + 1e-9) break;
+      if (e.type == type && e.activeAt(t) &&
+          (type != SimEventType::kSensorDropout || (e.sensors & sensors) != 0))
+        return true;
+    }
+    return false;
+  }
+
+  /// Fires the events due at the start of this step (docs/simulation.md, "Events and faults").
   void applyEvents() {
     while (next_event < events.size() && events[next_event].at_s <= t_s + 1e-9) {
-      const auto& e = events[next_event++];
+      const SimEvent& e = events[next_event++];
+      fired.push_back(e);
+      switch (e.type) {
+        case SimEventType::kObstacleFalls:
+          fallObstacle(e.block);
+          break;
+        case SimEventType::kStall:
+          jam_until_s = std::max(jam_until_s.value_or(0.0), e.at_s + e.duration_s);
+          if (!stalled) {
+            stalled = true;
+            stalls.push_back({t_s, std::nullopt});
+          }
+          break;
+        case SimEventType::kBatteryDrop:
+          battery = e.to_level ? std::min(battery, *e.to_level)
+                               : std::max(0.0, battery - e.by_amount);
+          break;
+        case SimEventType::kVictimAppears: {
+          Victim v = e.victim;
+          v.id = next_fp_id++;
+          victims.push_back(v);
+          break;
+        }
+        case SimEventType::kLocalizationJump:
+          odom.x_m += e.dx_m;
+          odom.y_m += e.dy_m;
+          odom.yaw_rad = wrap(odom.yaw_rad + e.dyaw_rad);
+          break;
+        case SimEventType::kSensorDropout:
+        case SimEventType::kPlannerFailure:
+        case SimEventType::kCommBlackout:
+          break;  // windows, asked through faultAt
+      }
+    }
+    // The jam is over: the wheels turn again, and the stall ends now.
+    if (jam_until_s && t_s + 1e-9 >= *jam_until_s) {
+      jam_until_s.reset();
+      if (stalled) {
+        stalled = false;
+        stalls.back().end_s = t_s;
+      }
+    }
+  }
+
+  /// Walls fall along the block's segment (free cells within width_m / 2 of it).
+  void fallObstacle(const BlockEvent& e) {
+    {
       const double half = std::max(e.width_m / 2.0, 0.71 * g.resolution_m);
       const double minx = std::min(e.x0_m, e.x1_m) - half, maxx = std::max(e.x0_m, e.x1_m) + half;
       const double miny = std::min(e.y0_m, e.y1_m) - half, maxy = std::max(e.y0_m, e.y1_m) + half;
@@ -332,7 +404,7 @@ struct Simulator::Impl {
     if (stalled) {
       // Wheels spin in place: odometry believes it moves, the robot does not.
       integrateOdometry(ds_cmd, dth_cmd);
-      tryEscape(v, w);
+      if (!jam_until_s) tryEscape(v, w);  // a jam holds until its time is up
       return;
     }
     const double slip = o.slip_max_fraction * r_here * uniform(rng);
@@ -518,8 +590,9 @@ bool operator==(const StepOutput& a, const StepOutput& b) {
          a.collided == b.collided;
 }
 
-Simulator::Simulator(const World& world, SimOptions options, std::uint64_t seed)
-    : impl_(std::make_unique<Impl>(world, options, seed)) {}
+Simulator::Simulator(const World& world, SimOptions options, std::uint64_t seed,
+                     std::vector<SimEvent> events)
+    : impl_(std::make_unique<Impl>(world, options, seed, std::move(events))) {}
 Simulator::~Simulator() = default;
 Simulator::Simulator(Simulator&&) noexcept = default;
 Simulator& Simulator::operator=(Simulator&&) noexcept = default;
@@ -576,10 +649,17 @@ const StepOutput& Simulator::step(const SimCommand& command) {
                             (o.tilt_speed_floor + (1.0 - o.tilt_speed_floor) * speed_frac);
   m.pitch_rad = tp + sigma_tilt * m.normal(m.rng);
   m.roll_rad = tr + sigma_tilt * m.normal(m.rng);
-  m.scanHorizontal(speed_frac, r_here);
-  m.scanTilted();
+  // A dropped-out sensor reports nothing (sensor_dropout events).
+  if (m.faultAt(SimEventType::kSensorDropout, m.t_s, kSensorLaser))
+    m.out.scan.ranges_m.clear();
+  else
+    m.scanHorizontal(speed_frac, r_here);
+  if (m.faultAt(SimEventType::kSensorDropout, m.t_s, kSensorTiltedLaser))
+    m.out.tilted = {};
+  else
+    m.scanTilted();
   if (m.t_s + 1e-9 >= m.next_victim_s) {
-    m.victimSensor();
+    if (!m.faultAt(SimEventType::kSensorDropout, m.t_s, kSensorVictim)) m.victimSensor();
     m.next_victim_s += o.victim_period_s;
   }
   return m.out;
@@ -587,7 +667,8 @@ const StepOutput& Simulator::step(const SimCommand& command) {
 
 PhotoResult Simulator::takePhoto(int id) {
   auto& m = *impl_;
-  const bool is_victim = id >= 0 && id < static_cast<int>(m.victims.size());
+  const Victim* victim = m.victimById(id);
+  const bool is_victim = victim != nullptr;
   if (is_victim ? !m.reported_victims.count(id) : !m.false_positives.count(id))
     throw LogicError("Simulator::takePhoto: id " + std::to_string(id) +
                      " was never reported by the victim sensor");
@@ -595,7 +676,7 @@ PhotoResult Simulator::takePhoto(int id) {
   if (m.fate != Fate::kAlive) return r;
   double tx = 0, ty = 0, tz = 0, occ = 0;
   if (is_victim) {
-    const auto& v = m.victims[id];
+    const auto& v = *victim;
     tx = v.x_m, ty = v.y_m, tz = v.z_m, occ = v.occlusion;
   } else {
     const auto& p = m.false_positives.at(id);
@@ -631,6 +712,7 @@ std::optional<double> Simulator::timeToLive() const { return impl_->ttl; }
 double Simulator::battery() const { return impl_->battery; }
 bool Simulator::inComm() const {
   const auto& m = *impl_;
+  if (m.faultAt(SimEventType::kCommBlackout, m.t_s)) return false;
   for (const auto& s : m.stations) {
     if (std::hypot(s.x_m - m.pose.x_m, s.y_m - m.pose.y_m) > s.range_m) continue;
     if (!m.o.comm_requires_line_of_sight || m.lineOfSight(m.pose.x_m, m.pose.y_m, s.x_m, s.y_m))
@@ -639,14 +721,14 @@ bool Simulator::inComm() const {
   return false;
 }
 double Simulator::distanceTravelled() const { return impl_->distance_m; }
-bool Simulator::isTrueVictim(int id) const {
-  return id >= 0 && id < static_cast<int>(impl_->victims.size());
-}
+bool Simulator::isTrueVictim(int id) const { return impl_->victimById(id) != nullptr; }
 bool Simulator::isWallAt(double x_m, double y_m) const {
   const long i = impl_->cellIndex(x_m, y_m);
   return i >= 0 && impl_->block[i] == kWall;
 }
 const StepOutput& Simulator::lastOutput() const { return impl_->out; }
 const SimOptions& Simulator::options() const { return impl_->o; }
+bool Simulator::faultActive(SimEventType type) const { return impl_->faultAt(type, impl_->t_s); }
+const std::vector<SimEvent>& Simulator::firedEvents() const { return impl_->fired; }
 
 }  // namespace ctxsar::sim

@@ -16,7 +16,7 @@ function(ctxsar_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(layer core world context experiment robot sim mission)
+foreach(layer core world context experiment robot sim mission scenario)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${layer}/CMakeLists.txt)
     add_subdirectory(unit/${layer})
   endif()
@@ -38,3 +38,5 @@ set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600)
 
 # The command line's exit codes and outputs.
 add_subdirectory(cli)
+# The scenario suite (tests/scenarios/*.yaml, docs/scenarios.md).
+add_subdirectory(scenarios)

@@ -18,6 +18,7 @@ void registerStatsCommand(CLI::App& app, Runner& run);
 void registerRunCommand(CLI::App& app, Runner& run);
 void registerExperimentCommand(CLI::App& app, Runner& run);
 void registerReplayCommand(CLI::App& app, Runner& run);
+void registerScenarioCommand(CLI::App& app, Runner& run);
 
 /// A shipped file or folder (a default world, a rule set): `rel` as given when it exists
 /// relative to the working directory, else in the source tree the binary was built from.

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   ctxsar::app::registerRunCommand(app, run);
   ctxsar::app::registerExperimentCommand(app, run);
   ctxsar::app::registerReplayCommand(app, run);
+  ctxsar::app::registerScenarioCommand(app, run);
 
   try {
     app.parse(argc, argv);

@@ -7,6 +7,7 @@
 #include <ctxsar/mission/snapshot_builder.hpp>
 #include <ctxsar/mission/victim_manager.hpp>
 #include <ctxsar/robot/ompl_planner.hpp>
+#include <ctxsar/sim/failing_planner.hpp>
 #include <ctxsar/sim/simulator.hpp>
 #include <ctxsar/sim/world.hpp>
 
@@ -284,6 +285,11 @@ struct Mission::Impl {
   robot::VelocityCommand control(double t_s, bool explore_tick);
   void setGoal(GoalKind kind, const robot::Waypoint& w, double t_s);
   context::SnapshotPtr snapshot(double t_s);
+  CycleMetrics metrics() const {
+    return {mapper->exploredAreaM2(), victims.victimsPhotographed(), victims.confirmedCount(),
+            sim->battery(), sim->stalled(), sim->stalls().size(), sim->distanceTravelled(),
+            sim->alive(), sim->inComm()};
+  }
   robot::Waypoint toEstimate(double x, double y) const {
     const robot::Pose2D in_robot = robot::compose(robot::inverse(sim->truePose()), {x, y, 0.0});
     const robot::Pose2D p = robot::compose(pose, in_robot);
@@ -298,6 +304,12 @@ void Mission::Impl::load() {
     throw InputError(opt.world_dir.string(), 0,
                      "no world.yaml in this folder (expected a world, e.g. maps/german_open_2008)");
   world = sim::World::load(yaml);
+  if (opt.start) {
+    if (!world->isFloorAt(opt.start->x_m, opt.start->y_m))
+      throw InputError(yaml.string(), 0, "the start given instead of the world's is not on its floor");
+    world = sim::World(world->walls(), world->terrain(), world->victims(), world->commStations(),
+                       world->events(), *opt.start, world->aprioriPath(), world->source());
+  }
   if (world->aprioriPath().empty())
     throw InputError(yaml.string(), 0, "the world names no a priori map (key `apriori`)");
   apriori =
@@ -315,7 +327,7 @@ void Mission::Impl::load() {
   sim::SimOptions so;
   so.dt_s = opt.s_step_s;
   so.hazard_scale = opt.hazard_scale;
-  sim = std::make_unique<sim::Simulator>(*world, so, opt.seed);
+  sim = std::make_unique<sim::Simulator>(*world, so, opt.seed, opt.events);
 
   const auto& g = world->geometry();
   robot::OccupancyMapperOptions mo;
@@ -339,7 +351,12 @@ void Mission::Impl::load() {
   // of CPU on a 10^6-cell map) and the navigator retries every second: in a mission that
   // dominated the run time. Frontier goals are cheap to give up on (the next one is chosen).
   no.coarse.max_iterations = kCoarsePlanIterations;
-  nav = std::make_unique<robot::Navigator>(no);
+  // Both planners answer through the simulator's planner_failure fault (sim/failing_planner).
+  auto failing = [this] { return sim->faultActive(sim::SimEventType::kPlannerFailure); };
+  nav = std::make_unique<robot::Navigator>(
+      no,
+      std::make_unique<sim::FailingPlanner>(std::make_unique<robot::OmplPlanner>(no.coarse), failing),
+      std::make_unique<sim::FailingPlanner>(std::make_unique<robot::OmplPlanner>(no.fine), failing));
 
   const auto& s = world->start();
   pose = {s.x_m, s.y_m, s.yaw_rad};
@@ -375,12 +392,15 @@ ModuleParams Mission::Impl::readBack() const {
 }
 
 void Mission::Impl::perceive(const sim::StepOutput& out) {
-  if (out.scan.ranges_m.empty()) return;  // the mission ended
-  {
-    ScopedTimer timer(prof.scan_match_s);
-    pose = matcher.update(out.scan, sim->odometryPose()).pose;
-  }
-  {
+  if (!sim->alive()) return;  // the mission ended
+  if (out.scan.ranges_m.empty()) {
+    // No scan (a laser dropout): dead reckoning through the last correction, nothing mapped.
+    pose = robot::compose(matcher.correction(), sim->odometryPose());
+  } else {
+    {
+      ScopedTimer timer(prof.scan_match_s);
+      pose = matcher.update(out.scan, sim->odometryPose()).pose;
+    }
     ScopedTimer timer(prof.mapping_s);
     mapper->integrate(out.scan, pose);
   }
@@ -399,7 +419,8 @@ void Mission::Impl::perceive(const sim::StepOutput& out) {
     const robot::Waypoint w = toEstimate(h.x_m, h.y_m);
     cloud.no_returns.push_back({w.x_m, w.y_m, h.z_m});
   }
-  if (elevation.integrate(cloud)) elevation.detectAhead(pose, out.tilted.sensor_origin.z_m);
+  const bool swept = !out.tilted.hits.empty() || !out.tilted.no_returns.empty();  // else a dropout
+  if (swept && elevation.integrate(cloud)) elevation.detectAhead(pose, out.tilted.sensor_origin.z_m);
   elevation_timer.stop();
   if (out.victim_sensor_ran && !out.detections.empty()) {
     std::vector<sim::VictimDetection> ds = out.detections;
@@ -723,7 +744,7 @@ MissionSummary Mission::run() {
         jsonl << cycleRecordJson(*snap, r.decisions) << std::endl;  // flushed per line
       sum.parameter_changes += logChanges(changes_out, m.in_force, r.decisions, r.ok, r.error);
       logging_timer.stop();
-      pending = CycleRecord{snap, r.decisions, r.ok, r.error, {}};
+      pending = CycleRecord{snap, r.decisions, r.ok, r.error, {}, m.metrics()};
     }
     if (!alive || k >= steps) break;
   }

@@ -9,6 +9,7 @@
 #include <ctxsar/context/snapshot.hpp>
 #include <ctxsar/mission/live_context_source.hpp>
 #include <ctxsar/mission/module_params.hpp>
+#include <ctxsar/sim/sim_event.hpp>
 
 #include <cstdint>
 #include <filesystem>
@@ -38,8 +39,25 @@ struct MissionOptions {
   /// sensitivity study, docs/experiments.md). validate() refuses X <= 0.
   double hazard_scale = 1.0;
   std::filesystem::path out_dir;  ///< empty: nothing is written
+  /// Events and faults injected into the simulator on top of the world's own (docs/simulation.md).
+  std::vector<sim::SimEvent> events;
+  /// Replaces the world's start (world frame); it must be on the floor (InputError otherwise).
+  std::optional<sim::Pose2> start;
   /// Throws ctxsar::InputError naming the first bad field.
   void validate() const;
+};
+
+/// Ground truth and the robot's counters at a context cycle's snapshot (for scenario checks).
+struct CycleMetrics {
+  double explored_m2 = 0.0;  ///< known area of the robot's map
+  std::size_t victims_photographed = 0;
+  std::size_t victims_detected = 0;  ///< confirmed detections (false positives included)
+  double battery = 1.0;              ///< in [0, 1]
+  bool stalled = false;              ///< the true robot is stalled (the simulator's truth)
+  std::size_t stalls = 0;            ///< true stalls so far
+  double distance_m = 0.0;           ///< driven by the true robot
+  bool alive = true;
+  bool in_comm = false;  ///< within a station's range now
 };
 
 /// What one context cycle saw, decided, and what the modules run with afterwards.
@@ -49,6 +67,7 @@ struct CycleRecord {
   bool ok = true;  ///< false: the cycle failed and the previous decisions stayed in force
   std::string error;
   ModuleParams applied;  ///< read back from the modules once the decisions were applied
+  CycleMetrics metrics;  ///< taken with the snapshot
 };
 
 /// Period of MissionSummary::explored_timeline (simulated seconds).

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <ctxsar/robot/laser_scan.hpp>
 #include <ctxsar/sim/photo_model.hpp>
+#include <ctxsar/sim/sim_event.hpp>
 #include <ctxsar/sim/world.hpp>
 #include <memory>
 #include <optional>
@@ -65,7 +66,8 @@ struct StallInterval {
   friend bool operator==(const StallInterval&, const StallInterval&) = default;
 };
 
-/// What one step produced. The scan and sweep are empty once the mission has ended.
+/// What one step produced. The scan and sweep are empty once the mission has ended, and while a
+/// sensor_dropout silences them (no scan arrives: scan.ranges_m is empty).
 struct StepOutput {
   double time_s = 0.0;    ///< simulated time at the end of the step
   robot::LaserScan scan;  ///< horizontal laser, sensor frame (mounted at the robot's centre)
@@ -172,9 +174,12 @@ struct SimOptions {
 /// the same World, options, seed and commands give identical outputs (no wall clock anywhere).
 class Simulator {
  public:
-  /// Copies the world's walls (events add walls to the copy). Validates the options
-  /// (throws ctxsar::LogicError). The robot starts at world.start(), odometry equal to it.
-  Simulator(const World& world, SimOptions options, std::uint64_t seed);
+  /// Copies the world's walls (events add walls to the copy). Validates the options and the
+  /// events (throws ctxsar::LogicError). The robot starts at world.start(), odometry equal to
+  /// it. `events` are injected on top of the world's own (obstacle_falls) events; all fire in
+  /// time order (stable) at the first step starting at or after their at_s.
+  Simulator(const World& world, SimOptions options, std::uint64_t seed,
+            std::vector<SimEvent> events = {});
   ~Simulator();
   Simulator(Simulator&&) noexcept;
   Simulator& operator=(Simulator&&) noexcept;
@@ -213,6 +218,11 @@ class Simulator {
   /// The walls as they are now (the world's plus fallen obstacles).
   bool isWallAt(double x_m, double y_m) const;
   const StepOutput& lastOutput() const;
+  /// A fault with a duration (stall, sensor_dropout, planner_failure, comm_blackout) of this
+  /// type covers the current time. The mission asks it for kPlannerFailure (FailingPlanner).
+  bool faultActive(SimEventType type) const;
+  /// Events fired so far (world events included), in firing order.
+  const std::vector<SimEvent>& firedEvents() const;
   const SimOptions& options() const;
 
  private:

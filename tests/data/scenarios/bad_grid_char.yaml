@@ -1,0 +1,8 @@
+grid:
+  rows:
+    - "#####"
+    - "#.x.#"
+    - "#####"
+start: [1.5, 1.5]
+expect:
+  - {at_s: 1, metric: alive, op: '==', value: true}

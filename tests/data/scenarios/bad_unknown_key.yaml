@@ -1,0 +1,6 @@
+grid:
+  rows: ["#####", "#...#", "#####"]
+start: [1.5, 1.5]
+durations: 10
+expect:
+  - {at_s: 1, metric: alive, op: '==', value: true}
