@@ -307,8 +307,8 @@ struct Simulator::Impl {
           }
           break;
         case SimEventType::kBatteryDrop:
-          battery = e.to_level ? std::min(battery, *e.to_level)
-                               : std::max(0.0, battery - e.by_amount);
+          battery =
+              e.to_level ? std::min(battery, *e.to_level) : std::max(0.0, battery - e.by_amount);
           break;
         case SimEventType::kVictimAppears: {
           Victim v = e.victim;

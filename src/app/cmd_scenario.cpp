@@ -66,9 +66,8 @@ int runScenarios(const ScenarioArgs& a) {
     char line[512];
     std::snprintf(line, sizeof line,
                   "%s %s: %zu/%zu expectations hold (%.0f s simulated, %s, %.1f s wall)\n",
-                  r.passed() ? "PASS" : "FAIL", a.files[i].c_str(),
-                  r.results.size() - r.failures(), r.results.size(), r.summary.end_time_s,
-                  r.summary.fate.c_str(), r.summary.wall_s);
+                  r.passed() ? "PASS" : "FAIL", a.files[i].c_str(), r.results.size() - r.failures(),
+                  r.results.size(), r.summary.end_time_s, r.summary.fate.c_str(), r.summary.wall_s);
     std::cout << line << std::flush;
   }
   if (!a.junit.empty()) {

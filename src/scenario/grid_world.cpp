@@ -74,7 +74,8 @@ void writeGridWorld(const GridSpec& grid, const sim::Pose2& start, const fs::pat
   if (ec) throw InputError(dir.string(), 0, "cannot create the grid world's folder");
 
   // Walls and terrain: each cell is k x k pixels.
-  const int k = std::max(1, static_cast<int>(std::ceil(grid.cell_m / kGridWallsResolutionM - 1e-9)));
+  const int k =
+      std::max(1, static_cast<int>(std::ceil(grid.cell_m / kGridWallsResolutionM - 1e-9)));
   const double res = grid.cell_m / k;
   const int w = cols * k, h = rows * k;
   std::vector<std::uint8_t> walls(static_cast<std::size_t>(w) * h), rough(walls.size()),
@@ -98,10 +99,10 @@ void writeGridWorld(const GridSpec& grid, const sim::Pose2& start, const fs::pat
         victims += "  - {pos: [" + num(cx) + ", " + num(cy) +
                    "], z: " + num(c == 'E' ? kElevatedVictimZ_m : 0.0) + ", occlusion: 0.0}\n";
       if (c == 'C') {
-        stations += "  - {pos: [" + num(cx) + ", " + num(cy) + "], range_m: " +
-                    num(grid.comm_range_m) + "}\n";
-        comm_points += std::string(comm_points.empty() ? "" : ", ") + "[" + num(cx) + ", " +
-                       num(cy) + "]";
+        stations += "  - {pos: [" + num(cx) + ", " + num(cy) +
+                    "], range_m: " + num(grid.comm_range_m) + "}\n";
+        comm_points +=
+            std::string(comm_points.empty() ? "" : ", ") + "[" + num(cx) + ", " + num(cy) + "]";
       }
     }
   }
@@ -122,12 +123,13 @@ void writeGridWorld(const GridSpec& grid, const sim::Pose2& start, const fs::pat
   writePgm(dir / "victims.pgm", cols, rows, vic);
 
   const std::string nav2 = "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n";
-  writeText(dir / "apriori.yaml", "# Written by ctxsar scenario from an inline grid.\n"
-                                  "image: apriori.pgm\nresolution: " +
-                                      num(grid.cell_m) + "\norigin: [0.0, 0.0, 0.0]\n" + nav2 +
-                                      "mobility: mobility.pgm\nvictims: victims.pgm\n"
-                                      "comm_points: [" +
-                                      comm_points + "]\n");
+  writeText(dir / "apriori.yaml",
+            "# Written by ctxsar scenario from an inline grid.\n"
+            "image: apriori.pgm\nresolution: " +
+                num(grid.cell_m) + "\norigin: [0.0, 0.0, 0.0]\n" + nav2 +
+                "mobility: mobility.pgm\nvictims: victims.pgm\n"
+                "comm_points: [" +
+                comm_points + "]\n");
   std::string world = "# Written by ctxsar scenario from an inline grid.\napriori: apriori.yaml\n";
   world += "walls:\n  image: walls.pgm\n  resolution: " + num(res) +
            "\n  origin: [0.0, 0.0, 0.0]\n  negate: 0\n  occupied_thresh: 0.65\n"

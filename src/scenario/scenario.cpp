@@ -67,8 +67,10 @@ std::vector<std::string> readZones(const wd::YamlDoc& doc, const YAML::Node& n,
   if (n.IsScalar()) {
     const std::string z = n.Scalar();
     if (z.size() != 1 || kGridZoneChars.find(z[0]) == std::string_view::npos)
-      doc.fail(n, what + " must be rows of e m h ? or one of these letters for the whole grid, "
-                         "got '" + z + "'");
+      doc.fail(n, what +
+                      " must be rows of e m h ? or one of these letters for the whole grid, "
+                      "got '" +
+                      z + "'");
     return std::vector<std::string>(rows, std::string(cols, z[0]));
   }
   auto zones = readRows(doc, n, what, kGridZoneChars);
@@ -141,8 +143,8 @@ sim::SimEvent readEvent(const wd::YamlDoc& doc, const YAML::Node& n) {
         doc.fail(b, "'block' must be [[x0, y0], [x1, y1]] (metres, world frame)");
       const auto p0 = wd::asFiniteVector(doc, b[0], 2, "'block' start", "[x_m, y_m]");
       const auto p1 = wd::asFiniteVector(doc, b[1], 2, "'block' end", "[x_m, y_m]");
-      e.block = {e.at_s, p0[0], p0[1], p1[0], p1[1],
-                 positive(doc, wd::requireKey(doc, n, "width_m"), "'width_m'")};
+      e.block = {e.at_s, p0[0], p0[1],
+                 p1[0],  p1[1], positive(doc, wd::requireKey(doc, n, "width_m"), "'width_m'")};
       break;
     }
     case sim::SimEventType::kStall:
@@ -159,8 +161,9 @@ sim::SimEvent readEvent(const wd::YamlDoc& doc, const YAML::Node& n) {
     case sim::SimEventType::kBatteryDrop: {
       wd::rejectUnknownKeys(doc, n, {"at_s", "type", "to", "by"}, what);
       if (static_cast<bool>(n["to"]) == static_cast<bool>(n["by"]))
-        doc.fail(n, "a battery_drop needs exactly one of 'to' (the level it drops to) and 'by' "
-                    "(the amount it loses), both in [0, 1]");
+        doc.fail(n,
+                 "a battery_drop needs exactly one of 'to' (the level it drops to) and 'by' "
+                 "(the amount it loses), both in [0, 1]");
       const YAML::Node v = n["to"] ? n["to"] : n["by"];
       const double x = wd::asFinite(doc, v, n["to"] ? "'to'" : "'by'");
       if (!(x >= 0.0 && x <= 1.0) || (n["by"] && x == 0.0))
@@ -174,7 +177,8 @@ sim::SimEvent readEvent(const wd::YamlDoc& doc, const YAML::Node& n) {
     }
     case sim::SimEventType::kVictimAppears: {
       wd::rejectUnknownKeys(doc, n, {"at_s", "type", "pos", "z", "occlusion"}, what);
-      const auto p = wd::asFiniteVector(doc, wd::requireKey(doc, n, "pos"), 2, "'pos'", "[x_m, y_m]");
+      const auto p =
+          wd::asFiniteVector(doc, wd::requireKey(doc, n, "pos"), 2, "'pos'", "[x_m, y_m]");
       e.victim.x_m = p[0];
       e.victim.y_m = p[1];
       if (n["z"]) e.victim.z_m = nonNegative(doc, n["z"], "'z'");
@@ -207,16 +211,18 @@ Expectation readExpectation(const wd::YamlDoc& doc, const YAML::Node& n, double 
   if (n["within_s"]) x.within_s = positive(doc, n["within_s"], "'within_s'");
   if (n["for_s"]) x.for_s = positive(doc, n["for_s"], "'for_s'");
   if (n["within_s"] && n["for_s"])
-    doc.fail(n, "an expectation takes 'within_s' (holds at some cycle) or 'for_s' (holds at "
-                "every cycle), not both");
+    doc.fail(n,
+             "an expectation takes 'within_s' (holds at some cycle) or 'for_s' (holds at "
+             "every cycle), not both");
   const double end = x.at_s + x.within_s + x.for_s;
   if (end > duration_s + 1e-9)
     doc.fail(n, "this expectation reaches t = " + num(end) + " s, after the mission's end (" +
                     "duration_s = " + num(duration_s) + " s)");
   const bool param = static_cast<bool>(n["param"]), metric = static_cast<bool>(n["metric"]);
   if (param == metric)
-    doc.fail(n, "an expectation needs exactly one of 'param' (with 'equals', optional 'rule') and "
-                "'metric' (with 'op' and 'value')");
+    doc.fail(n,
+             "an expectation needs exactly one of 'param' (with 'equals', optional 'rule') and "
+             "'metric' (with 'op' and 'value')");
   if (param) {
     x.kind = Expectation::Kind::kParam;
     if (n["op"] || n["value"]) doc.fail(n, "'op' and 'value' go with 'metric', not 'param'");
@@ -245,9 +251,11 @@ Expectation readExpectation(const wd::YamlDoc& doc, const YAML::Node& n, double 
 }  // namespace
 
 const std::vector<std::string>& metricNames() {
-  static const std::vector<std::string> names = {
-      "explored_m2", "victims_photographed", "victims_detected", "battery", "stalled",
-      "stalls",      "distance_m",           "alive",            "in_comm"};
+  static const std::vector<std::string> names = {"explored_m2",      "victims_photographed",
+                                                 "victims_detected", "battery",
+                                                 "stalled",          "stalls",
+                                                 "distance_m",       "alive",
+                                                 "in_comm"};
   return names;
 }
 
@@ -277,8 +285,9 @@ Scenario Scenario::load(const fs::path& file) {
   s.file = file;
   s.name = root["name"] ? wd::asString(doc, root["name"], "'name'") : file.stem().string();
   if (static_cast<bool>(root["world"]) == static_cast<bool>(root["grid"]))
-    doc.fail(root, "a scenario needs exactly one of 'world' (a world folder) and 'grid' (an "
-                   "inline world)");
+    doc.fail(root,
+             "a scenario needs exactly one of 'world' (a world folder) and 'grid' (an "
+             "inline world)");
   if (root["world"]) {
     const YAML::Node w = root["world"];
     const fs::path dir = wd::resolvePath(doc, wd::asString(doc, w, "'world'"));
@@ -305,7 +314,8 @@ Scenario Scenario::load(const fs::path& file) {
         doc.fail(st, "'start' (" + num(v[0]) + ", " + num(v[1]) + ") is " +
                          (on ? (c == '#' ? "in a wall" : "in a hole") : "off the grid") +
                          "; expected a floor cell (x in [0, " + num(cols * g.cell_m) +
-                         "), y in [0, " + num(rows * g.cell_m) + "), the origin at the grid's "
+                         "), y in [0, " + num(rows * g.cell_m) +
+                         "), the origin at the grid's "
                          "lower-left corner)");
     }
   } else if (s.grid) {
@@ -330,8 +340,9 @@ Scenario Scenario::load(const fs::path& file) {
   }
   const YAML::Node ex = root["expect"];
   if (!ex || ex.IsNull() || !ex.IsSequence() || ex.size() == 0)
-    doc.fail(ex ? ex : root, "'expect' must be a non-empty list of expectations: "
-                             "- {at_s, param, equals, rule?} or - {at_s, metric, op, value}");
+    doc.fail(ex ? ex : root,
+             "'expect' must be a non-empty list of expectations: "
+             "- {at_s, param, equals, rule?} or - {at_s, metric, op, value}");
   for (const auto& e : ex) {
     wd::requireMap(doc, e, "each entry of 'expect'");
     s.expectations.push_back(readExpectation(doc, e, s.duration_s));
@@ -352,14 +363,15 @@ void Scenario::checkParams(const context::Schema& schema) const {
     const auto& spec = schema.at(p);
     if (spec.scope != context::ParamScope::Cycle)
       throw InputError(file.string(), x.line,
-                       "'" + x.param + "' is decided per frontier; expectations take per-cycle "
-                                       "parameters only");
+                       "'" + x.param +
+                           "' is decided per frontier; expectations take per-cycle "
+                           "parameters only");
     if (spec.indexOf(x.equals) < 0) {
       std::string vals;
       for (const auto& v : spec.domain) vals += (vals.empty() ? "" : ", ") + v.symbol;
-      throw InputError(file.string(), x.line,
-                       "'" + x.equals + "' is not a value of " + x.param + "; expected one of " +
-                           vals);
+      throw InputError(
+          file.string(), x.line,
+          "'" + x.equals + "' is not a value of " + x.param + "; expected one of " + vals);
     }
   }
 }

@@ -58,8 +58,8 @@ bool ruleMatches(const std::string& actual, const std::string& expected) {
   if (actual == expected) return true;
   if (!expected.empty() && std::all_of(expected.begin(), expected.end(), ::isdigit))
     return actual.size() > expected.size() &&
-           actual.compare(actual.size() - expected.size() - 1, std::string::npos,
-                          ":" + expected) == 0;
+           actual.compare(actual.size() - expected.size() - 1, std::string::npos, ":" + expected) ==
+               0;
   const std::string tail = "/" + expected;
   return actual.size() > tail.size() &&
          actual.compare(actual.size() - tail.size(), std::string::npos, tail) == 0;
@@ -123,8 +123,8 @@ ExpectationResult check(const Scenario& s, const Expectation& x, const std::vect
         return r;
       }
     if (window.back()->t_s + 1e-9 < end && sum.end_time_s + 1e-9 < end) {
-      r.message = where + expected + ", got the mission's end at " + num(sum.end_time_s) +
-                  " s (" + sum.fate + ") before the window closed";
+      r.message = where + expected + ", got the mission's end at " + num(sum.end_time_s) + " s (" +
+                  sum.fate + ") before the window closed";
       return r;
     }
     r.passed = true;
@@ -132,8 +132,9 @@ ExpectationResult check(const Scenario& s, const Expectation& x, const std::vect
     return r;
   }
   r.passed = holds(*first, x, got);
-  r.message = where + (r.passed ? x.describe() + ": " + got
-                                : expected + ", got " + got + " (cycle at " + num(first->t_s) + " s)");
+  r.message =
+      where + (r.passed ? x.describe() + ": " + got
+                        : expected + ", got " + got + " (cycle at " + num(first->t_s) + " s)");
   return r;
 }
 
@@ -141,14 +142,26 @@ std::string xmlEscape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&apos;"; break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      case '\'':
+        o += "&apos;";
+        break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') o += ' ';
-        else o += c;
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t')
+          o += ' ';
+        else
+          o += c;
     }
   }
   return o;
@@ -203,7 +216,8 @@ ScenarioResult runScenario(const context::PrologRuntime& runtime, const Scenario
   try {
     m = std::make_unique<mission::Mission>(runtime, mo);
   } catch (const InputError& e) {
-    throw InputError(s.file.string(), 0, std::string("the scenario's mission does not start: ") + e.what());
+    throw InputError(s.file.string(), 0,
+                     std::string("the scenario's mission does not start: ") + e.what());
   }
   m->onCycle([&cycles](const mission::CycleRecord& rec) {
     cycles.push_back({rec.snapshot->time_s, rec.decisions, rec.metrics});
@@ -225,23 +239,21 @@ std::string junitXml(const std::vector<ScenarioResult>& results,
   }
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  x << "<testsuites name=\"ctxsar scenario\" tests=\"" << tests + errors.size()
-    << "\" failures=\"" << failures << "\" errors=\"" << errors.size() << "\">\n";
+  x << "<testsuites name=\"ctxsar scenario\" tests=\"" << tests + errors.size() << "\" failures=\""
+    << failures << "\" errors=\"" << errors.size() << "\">\n";
   for (const auto& r : results) {
-    x << "  <testsuite name=\"" << xmlEscape(r.file.string()) << "\" tests=\""
-      << r.results.size() << "\" failures=\"" << r.failures() << "\" errors=\"0\" time=\""
-      << r.summary.wall_s << "\">\n";
+    x << "  <testsuite name=\"" << xmlEscape(r.file.string()) << "\" tests=\"" << r.results.size()
+      << "\" failures=\"" << r.failures() << "\" errors=\"0\" time=\"" << r.summary.wall_s
+      << "\">\n";
     for (const auto& e : r.results) {
       x << "    <testcase classname=\"" << xmlEscape(r.name) << "\" name=\""
-        << xmlEscape("line " + std::to_string(e.expectation.line) + ": " +
-                     e.expectation.describe())
-        << "\" file=\"" << xmlEscape(r.file.string()) << "\" line=\"" << e.expectation.line
-        << "\"";
+        << xmlEscape("line " + std::to_string(e.expectation.line) + ": " + e.expectation.describe())
+        << "\" file=\"" << xmlEscape(r.file.string()) << "\" line=\"" << e.expectation.line << "\"";
       if (e.passed) {
         x << "/>\n";
       } else {
-        x << ">\n      <failure message=\"" << xmlEscape(e.message) << "\">"
-          << xmlEscape(e.message) << "</failure>\n    </testcase>\n";
+        x << ">\n      <failure message=\"" << xmlEscape(e.message) << "\">" << xmlEscape(e.message)
+          << "</failure>\n    </testcase>\n";
       }
     }
     x << "  </testsuite>\n";

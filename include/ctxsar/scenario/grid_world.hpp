@@ -29,6 +29,7 @@ inline constexpr double kGridWallsResolutionM = 0.1;
 /// Writes the world into `dir` (created; files overwritten). The grid must be valid (as
 /// Scenario::load leaves it): throws ctxsar::LogicError otherwise, ctxsar::InputError when a
 /// file cannot be written.
-void writeGridWorld(const GridSpec& grid, const sim::Pose2& start, const std::filesystem::path& dir);
+void writeGridWorld(const GridSpec& grid, const sim::Pose2& start,
+                    const std::filesystem::path& dir);
 
 }  // namespace ctxsar::scenario

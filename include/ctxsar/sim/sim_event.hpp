@@ -33,9 +33,9 @@ std::optional<SimEventType> simEventTypeFromString(std::string_view name);
 
 /// Sensors a kSensorDropout silences (a bit mask).
 enum SimSensor : unsigned {
-  kSensorLaser = 1u,         ///< the horizontal laser: no scan at all (the driver publishes none)
-  kSensorTiltedLaser = 2u,   ///< the tilted laser: empty sweeps
-  kSensorVictim = 4u,        ///< the victim sensor: does not run
+  kSensorLaser = 1u,        ///< the horizontal laser: no scan at all (the driver publishes none)
+  kSensorTiltedLaser = 2u,  ///< the tilted laser: empty sweeps
+  kSensorVictim = 4u,       ///< the victim sensor: does not run
   kSensorAll = 7u,
 };
 

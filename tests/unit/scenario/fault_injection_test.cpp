@@ -54,11 +54,12 @@ class FaultInjection : public ::testing::Test {
   }
 
   /// Runs a mission with these events into out/<name>; records each cycle's metrics.
-  mission::MissionSummary run(const std::string& name, std::vector<sim::SimEvent> events) {
+  mission::MissionSummary run(const std::string& name, std::vector<sim::SimEvent> events,
+                              double duration_s = kDurationS) {
     mission::MissionOptions o;
     o.world_dir = root_ / "world";
     o.rules_file = kContext;
-    o.duration_s = kDurationS;
+    o.duration_s = duration_s;
     o.seed = 2;
     o.out_dir = root_ / name;
     o.events = std::move(events);
@@ -80,8 +81,8 @@ class FaultInjection : public ::testing::Test {
     return {};
   }
 
-  static void checkDecision(const context::Schema& schema, const std::string& name,
-                            const json& d, const std::string& where) {
+  static void checkDecision(const context::Schema& schema, const std::string& name, const json& d,
+                            const std::string& where) {
     const int p = schema.indexOf(name);
     ASSERT_GE(p, 0) << where << ": unknown parameter " << name;
     ASSERT_TRUE(d.contains("value") && d["value"].is_string()) << where << ": " << d.dump();
@@ -177,10 +178,11 @@ TEST_F(FaultInjection, LocalizationJump) {
 }
 
 TEST_F(FaultInjection, PlannerFailureTheRobotStandsThenGoesOn) {
-  const auto sum = run("planner", {event(sim::SimEventType::kPlannerFailure, 0.0, 15.0)});
+  // Every frontier fails while the planner does, and the mission retries blacklisted frontiers
+  // only every 30 s (kBlacklistRetryS): the robot stands still, safely, then goes on.
+  const auto sum = run("planner", {event(sim::SimEventType::kPlannerFailure, 0.0, 15.0)}, 90.0);
   EXPECT_TRUE(sum.alive);
   EXPECT_GT(sum.profile.plans_by_status.count("no_path_found"), 0u);
-  // No plan, no motion while the planner fails; it moves once plans succeed again.
   EXPECT_LT(at(14.0).distance_m, 0.5);
   EXPECT_GT(sum.distance_m, at(14.0).distance_m + 1.0);
 }
@@ -211,8 +213,8 @@ TEST_F(FaultInjection, StallEventAndAllFaultsAtOnce) {
   victim.victim = sim::Victim{0, 8.5, 4.5, 1.0, 0.1};
   auto block = event(sim::SimEventType::kObstacleFalls, 6.0);
   block.block = sim::BlockEvent{6.0, 15.5, 1.0, 15.5, 7.0, 0.3};
-  const auto sum = run("all", {event(sim::SimEventType::kStall, 5.0, 6.0), drop, jump, bat,
-                               victim, block, event(sim::SimEventType::kPlannerFailure, 20.0, 5.0),
+  const auto sum = run("all", {event(sim::SimEventType::kStall, 5.0, 6.0), drop, jump, bat, victim,
+                               block, event(sim::SimEventType::kPlannerFailure, 20.0, 5.0),
                                event(sim::SimEventType::kCommBlackout, 0.0, 40.0)});
   EXPECT_TRUE(at(6.0).stalled);
   EXPECT_FALSE(at(12.0).stalled);

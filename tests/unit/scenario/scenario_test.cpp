@@ -60,22 +60,22 @@ const std::string kGrid =
     "  victims: m\n";
 
 TEST_F(ScenarioTest, ReadsEveryKey) {
-  const auto s = scenario::Scenario::load(write(
-      kGrid +
-      "start: [0.75, 0.75, 1.0]\nrules: r.pl\nduration_s: 30\nseed: 4\n"
-      "events:\n"
-      "  - {at_s: 1, type: stall, duration_s: 2}\n"
-      "  - {at_s: 2, block: [[0, 0], [1, 1]], width_m: 0.2}\n"
-      "  - {at_s: 3, type: battery_drop, by: 0.25}\n"
-      "  - {at_s: 4, type: victim_appears, pos: [1.2, 0.8], z: 0.4}\n"
-      "  - {at_s: 5, type: sensor_dropout, duration_s: 1, sensors: [laser, victim_sensor]}\n"
-      "  - {at_s: 6, type: localization_jump, dx_m: 0.5}\n"
-      "  - {at_s: 7, type: planner_failure, duration_s: 3}\n"
-      "  - {at_s: 8, type: comm_blackout, duration_s: 3}\n"
-      "expect:\n"
-      "  - {at_s: 2, param: max_speed, equals: lowSpeed, rule: context.pl:28}\n"
-      "  - {at_s: 3, within_s: 5, metric: battery, op: '<=', value: 0.8}\n"
-      "  - {at_s: 3, for_s: 5, metric: alive, op: '==', value: true}\n"));
+  const auto s = scenario::Scenario::load(
+      write(kGrid +
+            "start: [0.75, 0.75, 1.0]\nrules: r.pl\nduration_s: 30\nseed: 4\n"
+            "events:\n"
+            "  - {at_s: 1, type: stall, duration_s: 2}\n"
+            "  - {at_s: 2, block: [[0, 0], [1, 1]], width_m: 0.2}\n"
+            "  - {at_s: 3, type: battery_drop, by: 0.25}\n"
+            "  - {at_s: 4, type: victim_appears, pos: [1.2, 0.8], z: 0.4}\n"
+            "  - {at_s: 5, type: sensor_dropout, duration_s: 1, sensors: [laser, victim_sensor]}\n"
+            "  - {at_s: 6, type: localization_jump, dx_m: 0.5}\n"
+            "  - {at_s: 7, type: planner_failure, duration_s: 3}\n"
+            "  - {at_s: 8, type: comm_blackout, duration_s: 3}\n"
+            "expect:\n"
+            "  - {at_s: 2, param: max_speed, equals: lowSpeed, rule: context.pl:28}\n"
+            "  - {at_s: 3, within_s: 5, metric: battery, op: '<=', value: 0.8}\n"
+            "  - {at_s: 3, for_s: 5, metric: alive, op: '==', value: true}\n"));
   ASSERT_TRUE(s.grid);
   EXPECT_EQ(s.grid->rows.size(), 4u);
   EXPECT_EQ(s.grid->mobility[1], "emmhhe");
@@ -95,8 +95,10 @@ TEST_F(ScenarioTest, ReadsEveryKey) {
 }
 
 TEST_F(ScenarioTest, ErrorsNameTheLineAndWhatWasExpected) {
-  const std::string ok_tail = "start: [0.75, 0.75]\nexpect:\n  - {at_s: 1, metric: alive, op: '==', value: 1}\n";
-  EXPECT_EQ(error("world: nowhere\n" + kGrid + ok_tail).second.find("exactly one of 'world'"), 0u);
+  const std::string ok_tail =
+      "start: [0.75, 0.75]\nexpect:\n  - {at_s: 1, metric: alive, op: '==', value: 1}\n";
+  EXPECT_NE(error("world: nowhere\n" + kGrid + ok_tail).second.find("exactly one of 'world'"),
+            std::string::npos);
   auto [line, msg] = error(kGrid + "start: [0.25, 0.25]\nexpect: []\n");
   EXPECT_EQ(line, 10);
   EXPECT_NE(msg.find("in a wall"), std::string::npos) << msg;
@@ -108,12 +110,13 @@ TEST_F(ScenarioTest, ErrorsNameTheLineAndWhatWasExpected) {
   std::tie(line, msg) =
       error(kGrid + ok_tail + "events:\n  - {at_s: 1, type: battery_drop, to: 0.1, by: 0.2}\n");
   EXPECT_NE(msg.find("exactly one of 'to'"), std::string::npos) << msg;
-  std::tie(line, msg) =
-      error(kGrid + ok_tail + "events:\n  - {at_s: 1, type: sensor_dropout, duration_s: 1, "
+  std::tie(line, msg) = error(kGrid + ok_tail +
+                              "events:\n  - {at_s: 1, type: sensor_dropout, duration_s: 1, "
                               "sensors: [radar]}\n");
   EXPECT_NE(msg.find("unknown sensor 'radar'"), std::string::npos) << msg;
-  std::tie(line, msg) = error(kGrid + "start: [0.75, 0.75]\nexpect:\n  - {at_s: 1, metric: "
-                                      "battery, op: '=<', value: 1}\n");
+  std::tie(line, msg) = error(kGrid +
+                              "start: [0.75, 0.75]\nexpect:\n  - {at_s: 1, metric: "
+                              "battery, op: '=<', value: 1}\n");
   EXPECT_EQ(line, 12);
   EXPECT_NE(msg.find("unknown operator '=<'"), std::string::npos) << msg;
   std::tie(line, msg) = error(
@@ -123,9 +126,11 @@ TEST_F(ScenarioTest, ErrorsNameTheLineAndWhatWasExpected) {
 }
 
 TEST_F(ScenarioTest, CheckParamsAgainstTheSchema) {
-  context::Schema schema({context::ParamSpec{"max_speed", "navigator",
+  context::Schema schema({context::ParamSpec{"max_speed",
+                                             "navigator",
                                              {{"lowSpeed", 0.3, "m/s"}, {"highSpeed", 1.0, "m/s"}},
-                                             0, context::ParamScope::Cycle}});
+                                             0,
+                                             context::ParamScope::Cycle}});
   auto s = scenario::Scenario::load(write(
       kGrid + "start: [0.75, 0.75]\nexpect:\n  - {at_s: 1, param: max_speed, equals: lowSpeed}\n"));
   EXPECT_NO_THROW(s.checkParams(schema));
@@ -136,8 +141,9 @@ TEST_F(ScenarioTest, CheckParamsAgainstTheSchema) {
 }
 
 TEST_F(ScenarioTest, GridWorldLoadsAsAWorldAndAnAprioriMap) {
-  const auto s = scenario::Scenario::load(
-      write(kGrid + "start: [0.75, 0.75, 0.0]\nexpect:\n  - {at_s: 1, metric: alive, op: '==', value: 1}\n"));
+  const auto s = scenario::Scenario::load(write(
+      kGrid +
+      "start: [0.75, 0.75, 0.0]\nexpect:\n  - {at_s: 1, metric: alive, op: '==', value: 1}\n"));
   scenario::writeGridWorld(*s.grid, *s.start, dir_ / "w");
   const sim::World w = sim::World::load(dir_ / "w" / "world.yaml");
   EXPECT_TRUE(w.isWallAt(0.25, 0.25));

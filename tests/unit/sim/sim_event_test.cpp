@@ -47,10 +47,10 @@ void runUntil(Simulator& s, double t_s, double v_mps = 0.3) {
 }
 
 TEST(SimEvent, NamesRoundTrip) {
-  for (auto t : {SimEventType::kObstacleFalls, SimEventType::kStall, SimEventType::kBatteryDrop,
-                 SimEventType::kVictimAppears, SimEventType::kSensorDropout,
-                 SimEventType::kLocalizationJump, SimEventType::kPlannerFailure,
-                 SimEventType::kCommBlackout})
+  for (auto t :
+       {SimEventType::kObstacleFalls, SimEventType::kStall, SimEventType::kBatteryDrop,
+        SimEventType::kVictimAppears, SimEventType::kSensorDropout, SimEventType::kLocalizationJump,
+        SimEventType::kPlannerFailure, SimEventType::kCommBlackout})
     EXPECT_EQ(simEventTypeFromString(toString(t)), t);
   EXPECT_FALSE(simEventTypeFromString("meteor"));
 }
@@ -78,7 +78,7 @@ TEST(SimEvent, StallJamsTheWheelsForItsDuration) {
   EXPECT_TRUE(s.stalled());
   runUntil(s, 2.9);
   EXPECT_TRUE(s.stalled());
-  EXPECT_NEAR(s.truePose().x_m, x_before, 1e-9);  // the wheels spin, the robot stays
+  EXPECT_NEAR(s.truePose().x_m, x_before, 1e-9);    // the wheels spin, the robot stays
   EXPECT_GT(s.odometryPose().x_m, x_before + 0.3);  // odometry believes it moves
   runUntil(s, 4.0);
   EXPECT_FALSE(s.stalled());
