@@ -184,7 +184,10 @@ TEST_F(FaultInjection, PlannerFailureTheRobotStandsThenGoesOn) {
   EXPECT_TRUE(sum.alive);
   EXPECT_GT(sum.profile.plans_by_status.count("no_path_found"), 0u);
   EXPECT_LT(at(14.0).distance_m, 0.5);
-  EXPECT_GT(sum.distance_m, at(14.0).distance_m + 1.0);
+  // Plans succeed again after the window, and the robot moves (this small room is then fully
+  // explored: it only turns to look behind itself).
+  ASSERT_GT(sum.profile.plans_by_status.count("solved"), 0u);
+  EXPECT_GT(sum.distance_m, at(14.0).distance_m + 0.1);
 }
 
 TEST_F(FaultInjection, BatteryDropsToZeroTheRobotStops) {
