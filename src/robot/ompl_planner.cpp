@@ -21,6 +21,8 @@
 #include <memory>
 #include <string>
 
+#include "grid_nearest_neighbors.hpp"
+
 namespace ctxsar::robot {
 
 namespace ob = ompl::base;
@@ -99,6 +101,45 @@ const double* xy(const ob::State* s) {
   return s->as<ob::RealVectorStateSpace::StateType>()->values;
 }
 
+/// The planners' trees in a GridNearestNeighbors of `cell_m` buckets instead of OMPL's default
+/// GNAT: the same neighbours (exact, ties by insertion order), a fraction of GNAT's work at these
+/// tree sizes (docs/performance.md).
+template <typename Motion>
+std::shared_ptr<GridNearestNeighbors<Motion*>> gridNeighbours(double cell_m) {
+  auto nn = std::make_shared<GridNearestNeighbors<Motion*>>();
+  nn->configure(cell_m, [](Motion* const& m) {
+    const double* p = xy(m->state);
+    return typename GridNearestNeighbors<Motion*>::Point{p[0], p[1]};
+  });
+  return nn;
+}
+
+class GridRRTstar final : public og::RRTstar {
+ public:
+  GridRRTstar(const ob::SpaceInformationPtr& si, double cell_m) : RRTstar(si), cell_m_(cell_m) {}
+  void setup() override {
+    nn_ = gridNeighbours<Motion>(cell_m_);
+    RRTstar::setup();  // keeps nn_, gives it the distance function
+  }
+
+ private:
+  double cell_m_;
+};
+
+class GridRRTConnect final : public og::RRTConnect {
+ public:
+  GridRRTConnect(const ob::SpaceInformationPtr& si, double cell_m)
+      : RRTConnect(si), cell_m_(cell_m) {}
+  void setup() override {
+    tStart_ = gridNeighbours<Motion>(cell_m_);
+    tGoal_ = gridNeighbours<Motion>(cell_m_);
+    RRTConnect::setup();
+  }
+
+ private:
+  double cell_m_;
+};
+
 /// OMPL's "what is valid" half: reads the clearance field.
 class FieldValidityChecker final : public ob::StateValidityChecker {
  public:
@@ -173,7 +214,8 @@ class LengthClearanceObjective final : public ob::OptimizationObjective {
   ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
     const double* a = xy(s1);
     const double* b = xy(s2);
-    const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    const double length = std::sqrt(dx * dx + dy * dy);  // hypot's care costs more than the rest
     // At most kMaxCostSamples per motion: RRT* prices every k-nearest candidate, often metres
     // long, before checking it; clearance is 1-Lipschitz, so coarse sampling errs smoothly.
     const int n = std::clamp(static_cast<int>(std::ceil(length / step_m_)), 1, kMaxCostSamples);
@@ -388,6 +430,7 @@ void OmplPlannerOptions::validate() const {
   if (!std::isfinite(clearance_weight_m) || clearance_weight_m < 0.0)
     throw LogicError("OmplPlannerOptions.clearance_weight_m must be finite and >= 0, got " +
                      std::to_string(clearance_weight_m));
+  requireFinitePositive(rewire_factor, "rewire_factor");
   if (!std::isfinite(converged_fraction) || converged_fraction < 0.0 || converged_fraction >= 1.0)
     throw LogicError("OmplPlannerOptions.converged_fraction must be in [0, 1), got " +
                      std::to_string(converged_fraction));
@@ -506,14 +549,18 @@ PlanResult OmplPlanner::planInBox(const ClearanceField& field, const PlanRequest
 
   ob::PlannerPtr planner;
   std::shared_ptr<og::RRTstar> rrt_star;
+  // A third of the extension range: a k-nearest query of a 2000-vertex tree reads a few dozen
+  // buckets.
+  const double neighbour_cell_m = std::max(res, options_.range_m / 3.0);
   if (fine) {
-    rrt_star = std::make_shared<og::RRTstar>(si);
+    rrt_star = std::make_shared<GridRRTstar>(si, neighbour_cell_m);
     rrt_star->setRange(options_.range_m);
+    rrt_star->setRewireFactor(options_.rewire_factor);
     rrt_star->setGoalBias(
         0.0);  // the seeded sampler biases instead (RRT*'s own RNG is process-seeded)
     planner = rrt_star;
   } else {
-    auto rrt_connect = std::make_shared<og::RRTConnect>(si);
+    auto rrt_connect = std::make_shared<GridRRTConnect>(si, neighbour_cell_m);
     rrt_connect->setRange(options_.range_m);
     planner = rrt_connect;
   }

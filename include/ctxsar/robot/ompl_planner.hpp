@@ -48,6 +48,12 @@ struct OmplPlannerOptions {
   double converged_fraction = 0.01;
   /// Longest motion added to a tree in one step (OMPL's "range").
   double range_m = 4.0;
+  /// Fine only: RRT*'s rewiring factor (OMPL's setRewireFactor). RRT* connects each new vertex
+  /// to its k = k_rrt ln(n) nearest vertices with k_rrt = factor * 2^(d+1) e (1 + 1/d); OMPL's
+  /// default 1.1 makes that ~220 neighbours in a 2000-vertex tree, each priced and sorted every
+  /// iteration. 0.15 gives ~30 (k_rrt ≈ 4.9, just above Karaman & Frazzoli's e (1 + 1/d) ≈ 4.1
+  /// for asymptotic optimality in the plane). docs/navigation.md.
+  double rewire_factor = 0.15;
   /// Fine only: probability of sampling the goal (done by ctxsar's own seeded sampler).
   double goal_bias = 0.05;
   /// Fine only: cost per metre is 1 + clearance_weight_m / clearance (clearance floored at

@@ -6,3 +6,12 @@ if(TARGET ctxsar_robot)
     ctxsar_test(robot_${name} SOURCES ${src} LINKS ctxsar::robot)
   endforeach()
 endif()
+# The planners' private nearest-neighbour structure (src/robot/grid_nearest_neighbors.hpp).
+if(TARGET robot_grid_nearest_neighbors_test)
+  # (ctxsar_ompl_import is local to src/robot; its cache variables are not)
+  target_include_directories(robot_grid_nearest_neighbors_test PRIVATE
+    ${PROJECT_SOURCE_DIR}/src/robot)
+  target_include_directories(robot_grid_nearest_neighbors_test SYSTEM PRIVATE
+    ${CTXSAR_OMPL_INCLUDE_DIR})
+  target_link_libraries(robot_grid_nearest_neighbors_test PRIVATE ${CTXSAR_OMPL_LIBRARY})
+endif()
