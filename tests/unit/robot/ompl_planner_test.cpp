@@ -201,6 +201,9 @@ TEST(OmplPlanner, RejectsNonsenseOptionsAndTooCoarseMaps) {
   bad = OmplPlannerOptions::coarse();
   bad.range_m = std::nan("");
   EXPECT_THROW(OmplPlanner{bad}, LogicError);
+  bad = OmplPlannerOptions::fine();
+  bad.rewire_factor = 0.0;
+  EXPECT_THROW(OmplPlanner{bad}, LogicError);
 
   const auto coarse_map = makeGrid(20.0, 20.0, 0.5);  // 0.5 m cells for a 0.25 m robot
   const OmplPlanner planner(OmplPlannerOptions::coarse());
