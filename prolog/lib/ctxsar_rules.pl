@@ -183,13 +183,17 @@ new_rule_module(File, M) :-
     assertz(M:'$ctxsar_file'(File)).
 
 %!  drop_rule_module(+Module) is det.
-%   Removes every clause of a rule module (a module that failed validation, or one replaced
-%   by a reload and no longer queried).
+%   Removes a rule module (a module that failed validation, or one replaced by a reload and no
+%   longer queried): its clauses, then the module itself. Rule modules are created temporary
+%   (new_rule_module/2), which lets '$destroy_module'/1 free them, as in_temporary_module/3
+%   does; without it every reload left ~10-30 kB of procedures behind (the soak test,
+%   docs/reliability.md). If destroying raises, the emptied module stays until the process ends.
 drop_rule_module(M) :-
     forall(( current_predicate(M:Name/Arity),
              functor(H, Name, Arity),
              \+ predicate_property(M:H, imported_from(_)) ),
-           abolish_clauses(M:H)).
+           abolish_clauses(M:H)),
+    catch('$destroy_module'(M), _, true).
 
 abolish_clauses(M:H) :-
     (   predicate_property(M:H, dynamic)

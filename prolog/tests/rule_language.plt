@@ -262,3 +262,21 @@ test(endless_rule_is_located) :-
     assertion(Line == Expected).
 
 :- end_tests(evaluation_errors).
+
+		 /*******************************
+		 *         RULE MODULES         *
+		 *******************************/
+
+%   A reload replaces the rule module; the replaced one must be removed whole, not only emptied,
+%   or every reload of a long mission leaves its procedures behind (docs/reliability.md, Soak).
+:- begin_tests(rule_modules).
+
+test(a_dropped_rule_module_is_destroyed) :-
+    plt_dir(Dir),
+    directory_file_path(Dir, 'rules/first_applicable.pl', File),
+    ctxsar_rules:load_rule_file(File, M, _),
+    assertion(current_module(M)),
+    ctxsar_rules:drop_rule_module(M),
+    assertion(\+ current_module(M)).
+
+:- end_tests(rule_modules).
