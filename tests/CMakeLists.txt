@@ -1,10 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# ctxsar_test(name SOURCES ... LINKS ...): a gtest binary with the test data folders compiled in
-# (BT.CPP's BT_TEST_FOLDER), discovered into CTest test by test.
+# ctxsar_test(name SOURCES ... LINKS ... [LABELS ...]): a gtest binary with the test data folders
+# compiled in (BT.CPP's BT_TEST_FOLDER), discovered into CTest test by test.
 function(ctxsar_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LINKS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINKS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LINKS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/
@@ -13,10 +13,14 @@ function(ctxsar_test name)
     CTXSAR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     CTXSAR_CONFORMANCE_DIR="${PROJECT_SOURCE_DIR}/../shared/conformance")
   ctxsar_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(ARG_LABELS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS "${ARG_LABELS}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()
 
-foreach(layer core world context experiment robot sim mission scenario)
+foreach(layer core world context experiment robot sim mission scenario live)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${layer}/CMakeLists.txt)
     add_subdirectory(unit/${layer})
   endif()

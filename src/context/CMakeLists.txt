@@ -8,6 +8,7 @@ ctxsar_library(context
     prolog/foreign.cpp
     prolog/prolog_runtime.cpp
     prolog/reasoner.cpp
+    prolog/prolog_shell.cpp
     replay.cpp
   PUBLIC_LINKS ctxsar::world ctxsar::core
   PRIVATE_LINKS swipl::libswipl nlohmann_json::nlohmann_json)

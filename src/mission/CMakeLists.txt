@@ -10,6 +10,8 @@ ctxsar_library(mission
     module_params.cpp
     victim_manager.cpp
     mission.cpp
+    mission_control.cpp
+    rule_watcher.cpp
     map_picture.cpp
     parameter_timeline.cpp
     png_writer.cpp

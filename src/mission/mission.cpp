@@ -2,6 +2,7 @@
 #include <ctxsar/context/snapshot_json.hpp>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/mission/map_picture.hpp>
+#include <ctxsar/mission/mission_control.hpp>
 #include <ctxsar/mission/mission.hpp>
 #include <ctxsar/mission/parameter_timeline.hpp>
 #include <ctxsar/mission/snapshot_builder.hpp>
@@ -10,6 +11,8 @@
 #include <ctxsar/sim/failing_planner.hpp>
 #include <ctxsar/sim/simulator.hpp>
 #include <ctxsar/sim/world.hpp>
+
+#include "context_worker.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -178,6 +181,8 @@ void MissionOptions::validate() const {
     bad("--realtime must be >= 0 (0: as fast as possible; X: X simulated seconds per second)");
   if (!(hazard_scale > 0.0) || !std::isfinite(hazard_scale))
     bad("--hazard-scale must be a positive number (1: the simulator as documented)");
+  if (threaded_context && !(realtime > 0.0))
+    bad("the threaded context loop (live mode) needs --realtime > 0");
 }
 
 std::string MissionSummary::toJson() const {
@@ -210,6 +215,9 @@ std::string MissionSummary::toJson() const {
   j["cycles"] = cycles;
   j["failed_cycles"] = failed_cycles;
   j["parameter_changes"] = parameter_changes;
+  j["reloads"] = reloads;
+  j["failed_reloads"] = failed_reloads;
+  j["skipped_cycles"] = skipped_cycles;
   j["wall_s"] = wall_s;
   j["pictures_s"] = pictures_s;
   j["warnings"] = warnings;
@@ -256,6 +264,10 @@ struct Mission::Impl {
   std::unique_ptr<LiveContextSource> source;
   std::function<void(const CycleRecord&)> on_cycle;
   std::function<void(const StepRecord&)> on_step;
+  // Live layer (docs/live.md): hot reload and pause/step/resume/stop.
+  std::optional<RuleWatcher> watcher;
+  std::function<void(const ReloadRecord&)> on_reload;
+  MissionControl* live_control = nullptr;
   bool ran = false;
   MissionProfile prof;
   std::vector<MapPoint> trajectory, true_trajectory, stall_points;  ///< for map.png
@@ -279,6 +291,9 @@ struct Mission::Impl {
   double blacklist_cleared_s = -1e300;
 
   void load();
+  /// Hot reload at a cycle boundary: when the rule file changed, load it (validated first) and
+  /// log the outcome. Returns whether a reload was tried (`ok` says how it went).
+  bool pollReload(double t_s, std::ostream* log, bool& ok);
   void apply(const context::Decisions& d);
   ModuleParams readBack() const;
   void perceive(const sim::StepOutput& out);
@@ -364,7 +379,24 @@ void Mission::Impl::load() {
       apriori, fs::absolute(world->aprioriPath()).lexically_normal().string());
   in_force = reasoner.current();
   apply(in_force);
+  if (opt.watch_rules) watcher.emplace(opt.rules_file);
   source = std::make_unique<LiveContextSource>(snapshot(0.0));
+}
+
+bool Mission::Impl::pollReload(double t_s, std::ostream* log, bool& ok) {
+  if (!watcher || !watcher->changed()) return false;
+  ReloadRecord r;
+  r.t_s = t_s;
+  r.file = opt.rules_file.string();
+  const context::LoadResult loaded = reasoner.load(opt.rules_file);
+  r.ok = loaded.ok;
+  for (const auto& d : loaded.diagnostics)
+    if (d.severity == context::Diagnostic::Severity::Error) r.errors.push_back(d.format());
+  if (!r.ok && r.errors.empty()) r.errors.push_back(r.file + ": the rule file does not load");
+  if (log) *log << r.toJson() << std::endl;
+  if (on_reload) on_reload(r);
+  ok = r.ok;
+  return true;
 }
 
 void Mission::Impl::apply(const context::Decisions& d) {
@@ -657,6 +689,19 @@ void Mission::onStep(std::function<void(const StepRecord&)> callback) {
 
 const LiveContextSource& Mission::contextSource() const { return *impl_->source; }
 
+void Mission::onReload(std::function<void(const ReloadRecord&)> callback) {
+  impl_->on_reload = std::move(callback);
+}
+
+void Mission::attach(MissionControl& control) {
+  impl_->live_control = &control;
+  control.bind(impl_->source.get(), &impl_->reasoner,
+               impl_->opt.out_dir.empty() ? fs::path() : impl_->opt.out_dir / "decisions.jsonl",
+               impl_->opt.threaded_context ? "threaded" : "stepped");
+}
+
+const context::Reasoner& Mission::reasoner() const { return impl_->reasoner; }
+
 MissionSummary Mission::run() {
   Impl& m = *impl_;
   if (m.ran) throw LogicError("Mission::run: a mission runs once");
@@ -684,18 +729,87 @@ MissionSummary Mission::run() {
   const double dt = m.opt.s_step_s;
   const long steps = std::lround(m.opt.duration_s / dt);
   const long cycle_every = std::max(1L, std::lround(m.opt.context_period_s / dt));
+  // A parked or stopped mission still tells its control it ended (waiters are released).
+  struct EndNotice {
+    MissionControl* control;
+    ~EndNotice() {
+      if (control) control->ended();
+    }
+  } end_notice{m.live_control};
+
+  // One context cycle on a snapshot: hot reload, R, the two logs. `before` is what the
+  // previous cycle decided (for the change lines). Stepped: on this thread; threaded: on the
+  // context thread, which alone then touches the logs, the watcher and these counters.
+  auto cycleOn = [&](const context::SnapshotPtr& snap, const context::Decisions& before,
+                     double& reasoning_s, double& logging_s) {
+    bool reload_ok = false;
+    if (m.pollReload(snap->time_s, changes_out, reload_ok)) {
+      ++sum.reloads;
+      if (!reload_ok) ++sum.failed_reloads;
+    }
+    ScopedTimer reasoning_timer(reasoning_s);
+    const context::CycleResult r = m.reasoner.cycle(*snap, context::EvalOptions{false, true, true});
+    reasoning_timer.stop();
+    ++sum.cycles;
+    if (!r.ok) ++sum.failed_cycles;
+    ScopedTimer logging_timer(logging_s);
+    if (jsonl.is_open())
+      jsonl << cycleRecordJson(*snap, r.decisions) << std::endl;  // flushed per line
+    sum.parameter_changes += logChanges(changes_out, before, r.decisions, r.ok, r.error);
+    logging_timer.stop();
+    return CycleRecord{snap, r.decisions, r.ok, r.error, {}, {}};
+  };
+  // Live mode: the context loop on its own thread (docs/mission.md, "Timing").
+  double worker_reasoning_s = 0.0, worker_logging_s = 0.0;
+  context::Decisions worker_before = m.in_force;
+  std::unique_ptr<ContextWorker<CycleRecord>> worker;
+  if (m.opt.threaded_context)
+    worker = std::make_unique<ContextWorker<CycleRecord>>([&](const context::SnapshotPtr& snap) {
+      CycleRecord r;
+      try {
+        r = cycleOn(snap, worker_before, worker_reasoning_s, worker_logging_s);
+      } catch (const std::exception& e) {  // never out of the thread: a failed cycle instead
+        r = CycleRecord{snap, worker_before, false, e.what(), {}, {}};
+      }
+      worker_before = r.decisions;
+      return r;
+    });
+
   std::optional<CycleRecord> pending;
+  auto applyPending = [&] {
+    if (!pending) return;
+    m.apply(pending->decisions);
+    pending->applied = m.readBack();
+    if (m.live_control) m.live_control->applied(pending->snapshot, pending->decisions);
+    if (m.on_cycle) m.on_cycle(*pending);
+    pending.reset();
+  };
   robot::VelocityCommand cmd;
   double t = 0.0;
+  double parked_s = 0.0;  // wall time spent parked: the pacing skips it
+  bool stop = false;
   long k = 0;
   for (;; ++k) {
     if (k > 0) {
-      if (pending) {  // decisions of the snapshot at t - dt take effect now
-        m.apply(pending->decisions);
-        pending->applied = m.readBack();
-        if (m.on_cycle) m.on_cycle(*pending);
-        pending.reset();
+      if (worker)
+        if (auto done = worker->take()) {
+          pending = std::move(done);
+          pending->metrics = m.metrics();  // threaded: when the cycle is taken, on this thread
+        }
+      applyPending();  // decisions of the snapshot at t - dt (threaded: the latest ready) now
+      if (m.live_control && (k - 1) % cycle_every == 0 && m.live_control->parkNow()) {
+        // Parked right after the cycle at t: its decisions in force (threaded: wait for them).
+        if (worker) {
+          worker->drain();
+          if (auto done = worker->take()) {
+            pending = std::move(done);
+            pending->metrics = m.metrics();  // threaded: when the cycle is taken, on this thread
+          }
+          applyPending();
+        }
+        parked_s += m.live_control->park(t);
       }
+      if (m.live_control && m.live_control->stopRequested()) stop = true;
       ScopedTimer sim_timer(m.prof.sim_s);
       const sim::StepOutput& out = m.sim->step({cmd.v_mps, cmd.omega_radps});
       sim_timer.stop();
@@ -715,11 +829,11 @@ MissionSummary Mission::run() {
       if (m.opt.realtime > 0.0)  // pacing only: nothing the mission computes depends on it
         std::this_thread::sleep_until(
             wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                             std::chrono::duration<double>(t / m.opt.realtime)));
+                             std::chrono::duration<double>(parked_s + t / m.opt.realtime)));
       for (int c : kCheckpoints)
         if (k == std::lround(c / dt)) sum.explored_m2[c] = m.mapper->exploredAreaM2();
-      if (m.sim->inComm()) reported.insert(m.victims.photographedIds().begin(),
-                                           m.victims.photographedIds().end());
+      if (m.sim->inComm())
+        reported.insert(m.victims.photographedIds().begin(), m.victims.photographedIds().end());
     }
     if (k % std::max(1L, std::lround(kTimelinePeriodS / dt)) == 0)
       sum.explored_timeline.emplace_back(t, m.mapper->exploredAreaM2());
@@ -728,31 +842,31 @@ MissionSummary Mission::run() {
     if (alive) cmd = m.control(t, cycle_now);
     m.builder->observeStall(t,
                             m.nav_fresh && m.nav->lastOutput().status == robot::NavStatus::Stalled);
-    if (cycle_now || !alive || k >= steps) {
+    if (cycle_now || !alive || k >= steps || stop) {
       ScopedTimer snapshot_timer(m.prof.snapshot_s);
       context::SnapshotPtr snap = m.snapshot(t);
       m.source->publish(snap);
       snapshot_timer.stop();
-      ScopedTimer reasoning_timer(m.prof.reasoning_s);
-      const context::CycleResult r =
-          m.reasoner.cycle(*snap, context::EvalOptions{false, true, true});
-      reasoning_timer.stop();
-      ++sum.cycles;
-      if (!r.ok) ++sum.failed_cycles;
-      ScopedTimer logging_timer(m.prof.logging_s);
-      if (jsonl.is_open())
-        jsonl << cycleRecordJson(*snap, r.decisions) << std::endl;  // flushed per line
-      sum.parameter_changes += logChanges(changes_out, m.in_force, r.decisions, r.ok, r.error);
-      logging_timer.stop();
-      pending = CycleRecord{snap, r.decisions, r.ok, r.error, {}, m.metrics()};
+      if (worker)
+        worker->post(std::move(snap));  // never waits for R
+      else {
+        pending = cycleOn(snap, m.in_force, m.prof.reasoning_s, m.prof.logging_s);
+        pending->metrics = m.metrics();
+      }
     }
-    if (!alive || k >= steps) break;
+    if (!alive || k >= steps || stop) break;
   }
-  if (pending) {
-    m.apply(pending->decisions);
-    pending->applied = m.readBack();
-    if (m.on_cycle) m.on_cycle(*pending);
+  if (worker) {
+    worker->finish();  // the last snapshot's cycle, then the thread ends
+    if (auto done = worker->take()) {
+      pending = std::move(done);
+      pending->metrics = m.metrics();  // threaded: when the cycle is taken, on this thread
+    }
+    sum.skipped_cycles = worker->skipped();
+    m.prof.reasoning_s += worker_reasoning_s;
+    m.prof.logging_s += worker_logging_s;
   }
+  applyPending();
 
   sum.end_time_s = t;
   sum.explored_final_m2 = m.mapper->exploredAreaM2();

@@ -144,3 +144,6 @@ ctxsar_cli_test(run_world_not_an_image 2 ARGS run --world tests/data/worlds/cli_
   STDERR_HAS "not_an_image.txt: .*not a readable image")
 ctxsar_cli_test(run_bad_rules 2 ARGS run --world tests/data/worlds/small --rules tests/data/rules/bad/halt.pl --duration 1
   STDERR_HAS "halt.pl:2: unsafe call of halt")
+
+# ctxsar run --listen: the Prolog server binds loopback only (docs/live.md).
+ctxsar_cli_test(listen_refuses_non_loopback 2 ARGS run --listen 0.0.0.0:0 STDERR_HAS "loopback")

@@ -10,6 +10,7 @@
 #include <ctxsar/mission/live_context_source.hpp>
 #include <ctxsar/mission/module_params.hpp>
 #include <ctxsar/sim/sim_event.hpp>
+#include <ctxsar/mission/rule_watcher.hpp>
 
 #include <cstdint>
 #include <filesystem>
@@ -21,7 +22,13 @@
 #include <utility>
 #include <vector>
 
+namespace ctxsar::context {
+class Reasoner;
+}
+
 namespace ctxsar::mission {
+
+class MissionControl;
 
 struct MissionOptions {
   std::filesystem::path world_dir;   ///< holds world.yaml (its apriori.yaml is the robot's map)
@@ -38,6 +45,14 @@ struct MissionOptions {
   /// sim::SimOptions::hazard_scale: stalls this many times as likely and as hard to escape (the
   /// sensitivity study, docs/experiments.md). validate() refuses X <= 0.
   double hazard_scale = 1.0;
+  /// Live mode (docs/mission.md, "Timing"): the context loop (R, logging, reloads) runs on its
+  /// own thread; the S loop posts each snapshot and applies each cycle's decisions at the first
+  /// S step after they are ready, never waiting for R. Not reproducible. Requires realtime > 0
+  /// (`ctxsar run` sets it whenever --realtime > 0).
+  bool threaded_context = false;
+  /// Hot reload: the rule file is polled (modification time and size) at each context cycle;
+  /// a changed file is reloaded, validated first, and a {"type": "reload"} line is logged.
+  bool watch_rules = true;
   std::filesystem::path out_dir;  ///< empty: nothing is written
   /// Events and faults injected into the simulator on top of the world's own (docs/simulation.md).
   std::vector<sim::SimEvent> events;
@@ -127,6 +142,10 @@ struct MissionSummary {
   std::size_t cycles = 0;
   std::size_t failed_cycles = 0;
   std::size_t parameter_changes = 0;  ///< lines of type "change" in decisions.jsonl
+  std::size_t reloads = 0;            ///< rule reloads tried (lines of type "reload")
+  std::size_t failed_reloads = 0;     ///< of which refused (the last good rules stayed)
+  /// Threaded context loop only: snapshots replaced before R could start on them.
+  std::size_t skipped_cycles = 0;
   double wall_s = 0.0;                ///< wall-clock time of run() (reported, never used)
   double pictures_s = 0.0;            ///< of which drawing map.png and timeline.png
   /// Outputs that could not be written (a picture); the data files are written regardless.
@@ -164,6 +183,17 @@ class Mission {
   void onCycle(std::function<void(const CycleRecord&)> callback);
   /// Called after every simulator step (not at time 0), on run()'s thread.
   void onStep(std::function<void(const StepRecord&)> callback);
+
+  /// Called after every reload of the rule file (hot reload), on the thread that runs the
+  /// context loop (run()'s, or the context thread in live mode). Set before run().
+  void onReload(std::function<void(const ReloadRecord&)> callback);
+
+  /// Live control (pause, step, resume, stop; docs/live.md). Call before run(); the control
+  /// must outlive run(). run() calls control.ended() when it returns or throws.
+  void attach(MissionControl& control);
+
+  /// The reasoner holding the rules in force (thread-safe evaluate(), for a prompt's why/1).
+  const context::Reasoner& reasoner() const;
 
   /// Runs the mission to its end and writes snapshots.jsonl, decisions.jsonl (each line
   /// flushed as written), map.png, timeline.png and, last, summary.json to out_dir. Call once.

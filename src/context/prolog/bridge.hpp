@@ -12,6 +12,10 @@ namespace ctxsar::context::prolog {
 /// The snapshot the foreign predicates of the calling thread read (nullptr outside a cycle).
 const ContextSnapshot* currentSnapshot();
 
+/// Makes `snapshot` the calling thread's own (kept alive until replaced), as '$set_snapshot'/2
+/// does: the prompt's queries read the live robot's latest snapshot this way.
+void setThreadSnapshot(SnapshotPtr snapshot);
+
 /// Sets the calling thread's snapshot for the lifetime of the scope (nests).
 class SnapshotScope {
  public:

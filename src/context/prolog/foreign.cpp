@@ -260,6 +260,27 @@ foreign_t pl_critical(term_t a0, int, control_t) {
   return FALSE;
 }
 
+// '$frontier'(?F): the snapshot's frontier ids, in order (frontier/1 at a prompt, where no
+// frontier is being evaluated).
+foreign_t pl_frontier_id(term_t a0, int, control_t ctx) {
+  std::size_t i = 0;
+  switch (PL_foreign_control(ctx)) {
+    case PL_FIRST_CALL: i = 0; break;
+    case PL_REDO: i = static_cast<std::size_t>(PL_foreign_context(ctx)); break;
+    case PL_PRUNED: return TRUE;
+  }
+  SNAPSHOT_OR_RAISE;
+  if (!PL_is_variable(a0)) {
+    int id;
+    if (!getId(a0, id)) return FALSE;
+    return s->frontier(id) != nullptr;
+  }
+  if (i >= s->frontiers.size()) return FALSE;
+  if (!PL_unify_integer(a0, s->frontiers[i].id)) return FALSE;
+  if (i + 1 < s->frontiers.size()) PL_retry(static_cast<intptr_t>(i + 1));
+  return TRUE;
+}
+
 foreign_t pl_frontierPos(term_t a0, int, control_t) {
   SNAPSHOT_OR_RAISE;
   int id;
@@ -286,6 +307,11 @@ foreign_t pl_set_snapshot(term_t a0, int, control_t) {
 }  // namespace
 
 const ContextSnapshot* currentSnapshot() { return tl_snapshot; }
+
+void setThreadSnapshot(SnapshotPtr snapshot) {
+  tl_owned = std::move(snapshot);
+  tl_snapshot = tl_owned.get();
+}
 
 SnapshotScope::SnapshotScope(const ContextSnapshot* snapshot) : previous_(tl_snapshot) { tl_snapshot = snapshot; }
 SnapshotScope::~SnapshotScope() { tl_snapshot = previous_; }
@@ -331,6 +357,7 @@ void registerForeignPredicates() {
       {"critical", 1, pl_critical, 0},
       {"frontierPos", 2, pl_frontierPos, 0},
       {"$set_snapshot", 2, pl_set_snapshot, 0},
+      {"$frontier", 1, pl_frontier_id, PL_FA_NONDETERMINISTIC},
   };
 
   for (const auto& e : entries)
