@@ -207,6 +207,15 @@ refuse_halt :-
     catch(format(user_error, "~w~n", [Why]), _, true),
     cancel_halt(Why).
 
+%   Signalled into the terminal's thread on Ctrl-C: stops the query only if one still runs
+%   (a signal that arrives after the query ended must not hit the toplevel or the next query).
+:- public interrupt_query/0.
+interrupt_query :-
+    (   ctxsar_live:'$query_running'
+    ->  throw(ctxsar_interrupted)
+    ;   true
+    ).
+
 :- multifile prolog:message//1.
 prolog:message(ctxsar_interrupted) -->
     [ 'Interrupted (Ctrl-C): the query was stopped; the robot runs on' ].

@@ -222,6 +222,9 @@ foreign_t pl_query(term_t a0, int, control_t) {
   return TRUE;
 }
 
+// '$query_running': a query of the terminal's toplevel is running now.
+foreign_t pl_query_running(term_t, int, control_t) { return g_query_running.load(); }
+
 void registerLivePredicates() {
   struct Entry {
     const char* name;
@@ -229,10 +232,15 @@ void registerLivePredicates() {
     foreign_t (*fn)(term_t, int, control_t);
   };
   const Entry entries[] = {
-      {"$refresh", 0, pl_refresh}, {"$decisions", 2, pl_decisions},
-      {"$why", 5, pl_why},         {"$why_frontiers", 3, pl_why_frontiers},
-      {"$control", 1, pl_control}, {"$status", 1, pl_status},
-      {"$events", 2, pl_events},   {"$query", 1, pl_query},
+      {"$refresh", 0, pl_refresh},
+      {"$decisions", 2, pl_decisions},
+      {"$why", 5, pl_why},
+      {"$why_frontiers", 3, pl_why_frontiers},
+      {"$control", 1, pl_control},
+      {"$status", 1, pl_status},
+      {"$events", 2, pl_events},
+      {"$query", 1, pl_query},
+      {"$query_running", 0, pl_query_running},
   };
   for (const auto& e : entries)
     PL_register_foreign_in_module("ctxsar_live", e.name, e.arity,
@@ -293,7 +301,7 @@ struct PrologShell::Impl {
       if (::read(g_sigint_pipe[0], buf, sizeof buf) <= 0) continue;
       if (g_query_running.load()) {
         try {
-          runtime.callText("catch(thread_signal(main, throw(ctxsar_interrupted)), _, true)");
+          runtime.callText("catch(thread_signal(main, ctxsar_repl:interrupt_query), _, true)");
         } catch (const std::exception&) {
         }
       } else {

@@ -271,9 +271,12 @@ TEST_F(LiveProcessTest, TheReplQueriesTheLiveRobotAndEndsTheMissionCleanly) {
   EXPECT_EQ(timeOf(r, "T2"), t1 + 3.0) << r.all();
   sendAll(pty, "resume.\n");
   ASSERT_TRUE(r.expect("running")) << r.all();
+  ASSERT_TRUE(r.expect(R"(\?- )")) << r.all();
   // Ctrl-C stops a looping query, not the mission: sent until the query reports it was
   // interrupted (a Ctrl-C that arrives before the query starts only prints a hint).
   sendAll(pty, "repeat, fail.\n");
+  // Ctrl-C makes the terminal flush input not read yet: wait until the line was read (echoed).
+  ASSERT_TRUE(r.expect(R"(fail\.)")) << r.all();
   bool interrupted = false;
   for (int i = 0; i < 120 && !interrupted; ++i) {
     sendAll(pty, "\x03");
@@ -344,17 +347,16 @@ TEST_F(LiveProcessTest, TheServerServesLoopbackClientsWithoutEverStoppingTheRobo
   std::ofstream(rules, std::ios::trunc) << "if now(T), T >= 0\nthen max_speed = lowSpeed.\n";
   ASSERT_TRUE(
       eventually([&] { return slurp(decisions).find("\"ok\":true") != std::string::npos; }));
+  // The next cycle applies the new rule: its value in force, decided by the file's line 1.
   bool decided = false;
   for (int i = 0; i < 600 && !decided; ++i) {
-    sendAll(c, "why(max_speed, R, _).\n");
+    sendAll(c, "param(max_speed, V), why(max_speed, R, _).\n");
     std::smatch rm;
-    ASSERT_TRUE(b.expect(R"(R = \"([^\"]*)\")", &rm)) << b.all();
-    decided = rm[1].str() == rules.string() + ":1";
+    ASSERT_TRUE(b.expect(R"(V = (\w+),\s*R = \"([^\"]*)\")", &rm)) << b.all();
+    decided = rm[1].str() == "lowSpeed" && rm[2].str() == rules.string() + ":1";
     if (!decided) std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   EXPECT_TRUE(decided) << b.all();
-  sendAll(c, "param(max_speed, V).\n");
-  EXPECT_TRUE(b.expect("V = lowSpeed")) << b.all();
 
   // Time goes on: the mission was never stopped by any of the clients.
   sendAll(c, "now(T).\n");
