@@ -44,3 +44,6 @@ set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600)
 add_subdirectory(cli)
 # The scenario suite (tests/scenarios/*.yaml, docs/scenarios.md).
 add_subdirectory(scenarios)
+
+# The soak test (a separate target) and its smoke run.
+add_subdirectory(soak)
