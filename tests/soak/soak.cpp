@@ -64,6 +64,8 @@ struct Options {
   double reload_every_s = 5.0;
   double rss_limit_mb = 500.0;
   std::string out;
+  bool queries = true;
+  bool reloads = true;
 };
 
 void writeFile(const fs::path& p, const std::string& text) {
@@ -93,6 +95,39 @@ std::optional<double> rssMiB(pid_t pid) {
     if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
   return std::nullopt;
 }
+
+/// Follows a file that another process appends lines to.
+class LineTail {
+ public:
+  explicit LineTail(fs::path path) : path_(std::move(path)) {}
+  /// Calls f(line) for each complete line appended since the last call.
+  template <class F>
+  void poll(F&& f) {
+    if (!in_.is_open()) {
+      in_.open(path_);
+      if (!in_) return;
+    }
+    char chunk[65536];
+    for (;;) {
+      in_.clear();
+      in_.read(chunk, sizeof chunk);
+      const std::streamsize n = in_.gcount();
+      if (n <= 0) break;
+      partial_.append(chunk, static_cast<std::size_t>(n));
+    }
+    in_.clear();
+    std::size_t pos;
+    while ((pos = partial_.find('\n')) != std::string::npos) {
+      f(partial_.substr(0, pos));
+      partial_.erase(0, pos + 1);
+    }
+  }
+
+ private:
+  fs::path path_;
+  std::ifstream in_;
+  std::string partial_;
+};
 
 /// One loopback connection to the mission's Prolog server.
 class Client {
@@ -169,11 +204,16 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(2.0, 1e6));
   app.add_option("--rss-limit-mb", o.rss_limit_mb, "fail above this resident memory (MiB)");
   app.add_option("--out", o.out, "output folder (default: a fresh temporary one)");
+  bool no_queries = false, no_reloads = false;
+  app.add_flag("--no-queries", no_queries, "no client queries (to tell causes of growth apart)");
+  app.add_flag("--no-reloads", no_reloads, "no rule rewrites (likewise)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  o.queries = !no_queries;
+  o.reloads = !no_reloads;
 
   const fs::path out =
       o.out.empty() ? fs::temp_directory_path() / ("ctxsar_soak_" + std::to_string(::getpid()))
@@ -237,32 +277,55 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(250));
     }
   });
-  // The mission's simulated time as the queries last saw it: rewrites are paced by it, not by
-  // the wall clock, so that a loaded machine (a mission running late) still sees each one.
-  std::atomic<double> sim_t{0.0};
-  // (1) rewrites, every reload_every_s of simulated time.
-  std::size_t writes = 0, good_writes = 0;
+  // (1) rewrites, every reload_every_s of the mission's simulated time (read from the snapshots
+  // it logs, so that a loaded machine, where the mission runs late, changes nothing), each one
+  // only once the previous was answered by a reload line: then every rewrite must have its line.
+  std::size_t writes = 0, good_writes = 0, unanswered_writes = 0;
+  bool last_write_good = false;
   std::thread rewriter([&] {
+    if (!o.reloads) return;
+    LineTail snapshots(out / "mission" / "snapshots.jsonl");
+    LineTail decisions(out / "mission" / "decisions.jsonl");
+    double seen_t = 0.0;
+    std::size_t answered = 0;
     std::size_t next = 1;
     double at = o.reload_every_s;
-    // The last rewrite leaves the mission a few cycles to see it before it ends.
-    while (!done && at < o.duration_s - 3.0) {
-      if (sim_t.load() < at) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    auto written = Clock::now();
+    while (!done) {
+      snapshots.poll([&](const std::string& line) {
+        try {
+          seen_t = json::parse(line).at("snapshot").at("time").get<double>();
+        } catch (const std::exception&) {  // counted by the checks below
+        }
+      });
+      decisions.poll([&](const std::string& line) {
+        if (line.find("\"type\":\"reload\"") != std::string::npos) ++answered;
+      });
+      if (answered < writes) {
+        if (Clock::now() - written > std::chrono::seconds(60)) {
+          ++unanswered_writes;  // a rewrite the mission did not see within a minute
+          break;
+        }
+      } else if (seen_t >= at) {
+        // The last rewrite leaves the mission a few cycles to see it before it ends.
+        if (seen_t >= o.duration_s - 3.0) break;
+        writeFile(rules, kRuleFiles[next].first);
+        written = Clock::now();
+        ++writes;
+        last_write_good = kRuleFiles[next].second;
+        if (last_write_good) ++good_writes;
+        next = (next + 1) % kRuleFiles.size();
+        at = seen_t + o.reload_every_s;
         continue;
       }
-      writeFile(rules, kRuleFiles[next].first);
-      ++writes;
-      if (kRuleFiles[next].second) ++good_writes;
-      next = (next + 1) % kRuleFiles.size();
-      at += o.reload_every_s;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   });
   // (2) queries: connections of 25 queries each; the third connection vanishes mid-loop.
   QueryStats qs;
   std::thread querier([&] {
     const std::regex answer(R"(T = ([0-9]+(\.[0-9]+)?)\.)");
-    while (!done) {
+    while (!done && o.queries) {
       Client c(port);
       if (!c.ok()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -288,7 +351,6 @@ int main(int argc, char** argv) {
         const double t = std::stod(*m);
         if (t < qs.last_t) ++qs.out_of_order;
         qs.last_t = t;
-        sim_t = t;
         ++qs.answered;
       }
       c.send("halt.\n");
@@ -366,23 +428,21 @@ int main(int argc, char** argv) {
       ++snapshot_lines;
     }
   }
-  const std::size_t bad_writes = writes - good_writes;
+  // Every rewrite has its reload line, but the last one may come too late for the mission.
+  std::size_t expect_good = good_writes, expect_bad = writes - good_writes;
+  if (writes > 0 && reload_ok + reload_failed + 1 == writes)
+    (last_write_good ? expect_good : expect_bad) -= 1;
   check(bad_lines == 0, std::to_string(bad_lines) + " log lines do not parse or lack keys");
-  // Every rewrite is one reload line; a rewrite in the mission's last cycle may go unseen.
-  check(reload_ok + reload_failed + 1 >= writes && reload_ok + reload_failed <= writes,
-        std::to_string(writes) + " rewrites but " + std::to_string(reload_ok + reload_failed) +
-            " reload lines");
-  check(reload_ok + 1 >= good_writes && reload_ok <= good_writes,
-        std::to_string(good_writes) + " good rewrites but " + std::to_string(reload_ok) +
-            " accepted reloads");
-  check(reload_failed + 1 >= bad_writes && reload_failed <= bad_writes,
-        std::to_string(bad_writes) + " broken rewrites but " + std::to_string(reload_failed) +
-            " refused reloads");
+  check(unanswered_writes == 0, "a rewrite had no reload line within 60 s");
+  check(reload_ok == expect_good && reload_failed == expect_bad,
+        std::to_string(good_writes) + " good and " + std::to_string(writes - good_writes) +
+            " broken rewrites, but " + std::to_string(reload_ok) + " accepted and " +
+            std::to_string(reload_failed) + " refused reloads");
   check(failed_without_location == 0,
         std::to_string(failed_without_location) + " refused reloads without file:line");
   // The rules in force alternate A, B, A, ... one change of max_speed per accepted reload (and
   // the first cycle's): a refused file never changed a decision.
-  check(speed_changes == reload_ok + 1 && foreign_values == 0,
+  check((!o.reloads || speed_changes == reload_ok + 1) && foreign_values == 0,
         std::to_string(speed_changes) + " changes of max_speed (" + std::to_string(foreign_values) +
             " to values no good file gives) for " + std::to_string(reload_ok) +
             " accepted reloads");
@@ -392,7 +452,7 @@ int main(int argc, char** argv) {
   check(snapshot_lines == summary.value("cycles", 0u),
         std::to_string(snapshot_lines) + " snapshot lines for " +
             std::to_string(summary.value("cycles", 0u)) + " cycles");
-  check(qs.answered > 0 && qs.unanswered == 0 && qs.out_of_order == 0,
+  check(!o.queries || (qs.answered > 0 && qs.unanswered == 0 && qs.out_of_order == 0),
         "queries: " + std::to_string(qs.answered) + " answered, " + std::to_string(qs.unanswered) +
             " unanswered, " + std::to_string(qs.out_of_order) + " out of time order");
   // Memory: bounded, and not growing: the last quarter's peak within 10 % + 16 MiB of the
@@ -408,6 +468,12 @@ int main(int argc, char** argv) {
   check(rss.size() < 8 || q4 <= 1.1 * q2 + 16.0,
         "resident memory grows: " + std::to_string(q2) + " MiB → " + std::to_string(q4) + " MiB");
 
+  {
+    std::ofstream f(out / "rss.csv");
+    f << "t_wall_s,rss_mib\n";
+    for (std::size_t i = 0; i < rss.size(); ++i)
+      f << 0.25 * static_cast<double>(i) << "," << rss[i] << "\n";
+  }
   json report = {
       {"simulated_s", end_s},
       {"wall_s", wall_s},
