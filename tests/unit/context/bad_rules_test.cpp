@@ -105,8 +105,8 @@ TEST_P(BadRuleFile, IsRefusedWithEachErrorAtItsLineAndTheRulesInForceStay) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadRuleFile, ::testing::ValuesIn(corpus()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           return std::filesystem::path(info.param).stem().string();
+                         [](const ::testing::TestParamInfo<std::string>& file) {
+                           return std::filesystem::path(file.param).stem().string();
                          });
 
 TEST(BadRuleFiles, NothingTheRefusedFilesHoldHasRun) {
