@@ -2,6 +2,8 @@
 
 #include <ctxsar/experiment/campaign.hpp>
 
+#include "settings_file.hpp"
+
 #include <ctxsar/core/error.hpp>
 
 #include <algorithm>
@@ -30,32 +32,9 @@ json settingsJson(const CampaignOptions& o) {
 /// OUT/campaign.json holds the settings that make run folders comparable; a resume with other
 /// settings would mix missions of different experiments.
 void checkOrWriteCampaignFile(const CampaignOptions& o) {
-  const fs::path file = o.out_dir / "campaign.json";
-  const json want = settingsJson(o);
-  if (fs::exists(file)) {
-    std::ifstream in(file);
-    json have;
-    try {
-      have = json::parse(in);
-    } catch (const json::parse_error& e) {
-      throw InputError(file.string(), 0, std::string("not JSON: ") + e.what());
-    }
-    // A folder of an older ctxsar has no hazard scale: its missions ran at 1.
-    if (!have.contains("hazard_scale")) have["hazard_scale"] = 1.0;
-    for (const auto& [key, value] : want.items()) {
-      if (!have.contains(key) || have[key] != value) {
-        throw InputError(file.string(), 0,
-                         "this folder holds an experiment with " + key + " = " +
-                             (have.contains(key) ? have[key].dump() : std::string("(none)")) +
-                             ", not " + value.dump() +
-                             ": use another --out, or the same settings to resume");
-      }
-    }
-    return;
-  }
-  std::ofstream out(file);
-  out << want.dump(2) << "\n";
-  if (!out) throw InputError(file.string(), 0, "cannot write");
+  // A folder of an older ctxsar has no hazard scale: its missions ran at 1.
+  checkOrWriteSettingsFile(o.out_dir / "campaign.json", settingsJson(o), "an experiment",
+                           {{"hazard_scale", 1.0}});
 }
 
 }  // namespace

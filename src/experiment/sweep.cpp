@@ -3,6 +3,8 @@
 
 #include <ctxsar/experiment/sweep.hpp>
 
+#include "settings_file.hpp"
+
 #include <ctxsar/core/error.hpp>
 
 #include <nlohmann/json.hpp>
@@ -337,30 +339,7 @@ std::vector<fs::path> Sweep::writeRuleFiles() const {
   std::error_code ec;
   fs::create_directories(o.out_dir / "rules", ec);
   if (ec) throw InputError(o.out_dir.string(), 0, "cannot create the folder: " + ec.message());
-  const fs::path file = o.out_dir / "sweep.json";
-  const json want = settingsJson(o);
-  if (fs::exists(file)) {
-    std::ifstream in(file);
-    json have;
-    try {
-      have = json::parse(in);
-    } catch (const json::parse_error& e) {
-      throw InputError(file.string(), 0, std::string("not JSON: ") + e.what());
-    }
-    for (const auto& [key, value] : want.items()) {
-      if (!have.contains(key) || have[key] != value) {
-        throw InputError(file.string(), 0,
-                         "this folder holds a sweep with " + key + " = " +
-                             (have.contains(key) ? have[key].dump() : std::string("(none)")) +
-                             ", not " + value.dump() +
-                             ": use another --out, or the same settings to resume");
-      }
-    }
-  } else {
-    std::ofstream out(file);
-    out << want.dump(2) << "\n";
-    if (!out) throw InputError(file.string(), 0, "cannot write");
-  }
+  checkOrWriteSettingsFile(o.out_dir / "sweep.json", settingsJson(o), "a sweep");
   std::vector<fs::path> files;
   for (const SweepSetting& s : settings_) {
     const fs::path f = o.out_dir / "rules" / (s.id + ".pl");
