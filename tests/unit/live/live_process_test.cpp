@@ -274,9 +274,10 @@ TEST_F(LiveProcessTest, TheReplQueriesTheLiveRobotAndEndsTheMissionCleanly) {
   ASSERT_TRUE(r.expect(R"(\?- )")) << r.all();
   // Ctrl-C stops a looping query, not the mission: sent until the query reports it was
   // interrupted (a Ctrl-C that arrives before the query starts only prints a hint).
-  sendAll(pty, "repeat, fail.\n");
-  // Ctrl-C makes the terminal flush input not read yet: wait until the line was read (echoed).
-  ASSERT_TRUE(r.expect(R"(fail\.)")) << r.all();
+  // Ctrl-C makes the terminal discard input not read yet, so it is sent only once the query
+  // runs: the query prints "loop42" first (the echo of the line shows "loop~w", never "loop42").
+  sendAll(pty, "X is 6*7, format(\"loop~w~n\", [X]), repeat, fail.\n");
+  ASSERT_TRUE(r.expect(R"(loop42)")) << r.all();
   bool interrupted = false;
   for (int i = 0; i < 120 && !interrupted; ++i) {
     sendAll(pty, "\x03");
