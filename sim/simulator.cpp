@@ -13,6 +13,8 @@ namespace ctxsar::sim {
 namespace {
 
 constexpr std::uint8_t kFree = 0, kWall = 1, kOutside = 2;
+// Skips shorter than this many cells cost more to set up than they save (callgrind).
+constexpr std::uint8_t kMinSkip = 3;
 
 void require(bool ok, const char* field, double value, const char* expected) {
   if (!ok)
@@ -110,6 +112,8 @@ void SimOptions::validate() const {
   nonNegative(escape_min_omega_radps, "escape_min_omega_radps");
   positive(hazard_scale, "hazard_scale");
   positive(stall_unsolvable_after_s, "stall_unsolvable_after_s");
+  require(ray_skip_max_cells >= 0 && ray_skip_max_cells <= 64, "ray_skip_max_cells",
+          ray_skip_max_cells, "in [0, 64]");
 }
 
 struct Simulator::Impl {
@@ -120,6 +124,11 @@ struct Simulator::Impl {
   std::vector<float> ground_m;      // hole cells lowered by hole_depth_m
   std::vector<float> rough;         // [0, 1]
   std::vector<std::uint8_t> hole;
+  // Ray-cast acceleration (cast()): skip[i] = R - 3 where R = min(Chebyshev distance in cells
+  // from cell i to the nearest non-free cell or the grid's border, ray_skip_max_cells), 0 when
+  // that is <= 0; ground_max_m[i] = the highest ground_m within ray_skip_max_cells of cell i.
+  std::vector<std::uint8_t> skip;
+  std::vector<float> ground_max_m;
   std::vector<Victim> victims;
   std::vector<CommStation> stations;
   std::vector<SimEvent> events;  // the world's and the injected ones, by time (stable)
@@ -179,6 +188,103 @@ struct Simulator::Impl {
     pose = {w.start().x_m, w.start().y_m, wrap(w.start().yaw_rad)};
     odom = pose;
     next_fp_id = static_cast<int>(victims.size());
+    buildSkip();
+  }
+
+  /// Fills skip and ground_max_m (see their comment). The Chebyshev distance transform is
+  /// exact: two raster passes over the 8-neighbourhood, distances capped at ray_skip_max_cells.
+  void buildSkip() {
+    const int cap = o.ray_skip_max_cells;
+    const int w = g.width, h = g.height;
+    const std::size_t n = static_cast<std::size_t>(w) * h;
+    skip.assign(n, 0);
+    if (cap == 0) return;
+    std::vector<std::uint8_t> d(n);
+    // Distance to the nearest non-free cell, the cells beyond the border counting as non-free.
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        if (block[i] != kFree) {
+          d[i] = 0;
+          continue;
+        }
+        int v = std::min({cap, x + 1, y + 1, w - x, h - y});
+        if (x > 0) v = std::min(v, d[i - 1] + 1);
+        if (y > 0) {
+          v = std::min(v, d[i - w] + 1);
+          if (x > 0) v = std::min(v, d[i - w - 1] + 1);
+          if (x + 1 < w) v = std::min(v, d[i - w + 1] + 1);
+        }
+        d[i] = static_cast<std::uint8_t>(v);
+      }
+    }
+    for (int y = h - 1; y >= 0; --y) {
+      for (int x = w - 1; x >= 0; --x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        int v = d[i];
+        if (v == 0) continue;
+        if (x + 1 < w) v = std::min(v, d[i + 1] + 1);
+        if (y + 1 < h) {
+          v = std::min(v, d[i + w] + 1);
+          if (x + 1 < w) v = std::min(v, d[i + w + 1] + 1);
+          if (x > 0) v = std::min(v, d[i + w - 1] + 1);
+        }
+        d[i] = static_cast<std::uint8_t>(v);
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) skip[i] = static_cast<std::uint8_t>(std::max(0, d[i] - 3));
+    // Highest ground within the (2 cap + 1)^2 window: a separable running maximum.
+    std::vector<float> rows(n);
+    ground_max_m.resize(n);
+    for (int y = 0; y < h; ++y) {
+      const float* src = ground_m.data() + static_cast<std::size_t>(y) * w;
+      float* dst = rows.data() + static_cast<std::size_t>(y) * w;
+      windowMax(src, 1, dst, 1, w, cap);
+    }
+    for (int x = 0; x < w; ++x) windowMax(rows.data() + x, w, ground_max_m.data() + x, w, h, cap);
+  }
+
+  /// dst[k] = max of src[j] for |j - k| <= r, 0 <= j < n (strides in elements): van Herk's
+  /// running maximum, blocks of 2r + 1 with a prefix and a suffix maximum each (O(n)).
+  static void windowMax(const float* src, std::size_t ss, float* dst, std::size_t ds, int n,
+                        int r) {
+    const int k = 2 * r + 1;
+    std::vector<float> pre(n), suf(n);
+    for (int b = 0; b < n; b += k) {
+      const int e = std::min(n, b + k);
+      pre[b] = src[static_cast<std::size_t>(b) * ss];
+      for (int i = b + 1; i < e; ++i)
+        pre[i] = std::max(pre[i - 1], src[static_cast<std::size_t>(i) * ss]);
+      suf[e - 1] = src[static_cast<std::size_t>(e - 1) * ss];
+      for (int i = e - 2; i >= b; --i)
+        suf[i] = std::max(suf[i + 1], src[static_cast<std::size_t>(i) * ss]);
+    }
+    // [i - r, i + r] clipped spans at most two blocks: the suffix maximum of its part in the
+    // first and the prefix maximum of its part in the second (or the one block's part).
+    for (int i = 0; i < n; ++i) {
+      const int lo = std::max(0, i - r), hi = std::min(n - 1, i + r);
+      const float m = lo / k == hi / k ? windowSlow(src, ss, lo, hi) : std::max(suf[lo], pre[hi]);
+      dst[static_cast<std::size_t>(i) * ds] = m;
+    }
+  }
+  static float windowSlow(const float* src, std::size_t ss, int lo, int hi) {
+    float m = src[static_cast<std::size_t>(lo) * ss];
+    for (int j = lo + 1; j <= hi; ++j) m = std::max(m, src[static_cast<std::size_t>(j) * ss]);
+    return m;
+  }
+
+  /// A free cell became a wall (an obstacle fell): lowers skip around it. ground_max_m is
+  /// unchanged (walls do not change the ground).
+  void markWall(int ix, int iy) {
+    if (o.ray_skip_max_cells == 0) return;
+    const int cap = o.ray_skip_max_cells;
+    for (int y = std::max(0, iy - cap); y <= std::min(g.height - 1, iy + cap); ++y) {
+      for (int x = std::max(0, ix - cap); x <= std::min(g.width - 1, ix + cap); ++x) {
+        const int dist = std::max(std::abs(x - ix), std::abs(y - iy));
+        auto& s = skip[static_cast<std::size_t>(y) * g.width + x];
+        s = static_cast<std::uint8_t>(std::min<int>(s, std::max(0, dist - 3)));
+      }
+    }
   }
 
   long cellIndex(double x, double y) const {
@@ -229,6 +335,14 @@ struct Simulator::Impl {
   /// metre) through the cells (Amanatides-Woo DDA) up to horizontal distance max_m. A wall cell
   /// stops it; an outside cell ends it without a return; the ground stops it where the beam
   /// goes below the cell's height (a step face at the cell's entry, or inside the cell).
+  ///
+  /// Skipping (skip, ground_max_m): from a cell c with skip s > 0, every cell the ray enters
+  /// before t_in + s * res lies within s + 2 cells of c (the entry point is on c's boundary),
+  /// hence is free, and its ground is at most ground_max_m[c]. If the beam is above that at
+  /// both ends of [t_in, t_in + (s + 2) res] (z = z0 + t tan_e rounds monotonically in t, so
+  /// then also in between) and max_m is beyond, none of those cells can stop the ray: they are
+  /// stepped through without being tested, with the very additions of the plain loop, so the
+  /// cast returns bit-identically what the plain loop returns.
   RayHit cast(double x0, double y0, double z0, double psi, double tan_e, double max_m,
               bool use_ground) const {
     const double res = g.resolution_m;
@@ -256,6 +370,28 @@ struct Simulator::Impl {
         if (z_out <= h) return {RayKind::kGroundHit, t_in + (z_in - h) / (-tan_e), idx};
       }
       if (t_out >= max_m) return {};
+      if (skip[idx] >= kMinSkip) {
+        const double t_lim = t_in + skip[idx] * res;
+        const double t_end = t_lim + 2.0 * res;
+        const double hm = ground_max_m[idx];
+        if (t_end < max_m && (!use_ground || (z0 + t_in * tan_e > hm && z0 + t_end * tan_e > hm))) {
+          bool moved = false;
+          while (true) {
+            const double t_next = std::min(tmx, tmy);
+            if (t_next >= t_lim) break;
+            moved = true;
+            t_in = t_next;
+            if (tmx < tmy) {
+              tmx += tdx;
+              ix += sx;
+            } else {
+              tmy += tdy;
+              iy += sy;
+            }
+          }
+          if (moved) continue;  // test the cell the skip ended in
+        }
+      }
       t_in = t_out;
       if (tmx < tmy) {
         tmx += tdx;
@@ -358,7 +494,10 @@ struct Simulator::Impl {
           u = std::clamp(u, 0.0, 1.0);
           const double d = std::hypot(cx - (e.x0_m + u * sx), cy - (e.y0_m + u * sy));
           auto& b = block[static_cast<std::size_t>(iy) * g.width + ix];
-          if (d <= half && b == kFree) b = kWall;
+          if (d <= half && b == kFree) {
+            b = kWall;
+            markWall(ix, iy);
+          }
         }
       }
     }

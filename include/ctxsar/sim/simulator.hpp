@@ -164,6 +164,13 @@ struct SimOptions {
   /// (divides escape_rate_per_s). 1 is the simulator as documented; > 0. The same for every rule
   /// set: it never depends on what drives the robot.
   double hazard_scale = 1.0;
+  // Computation only (no physical effect).
+  /// Ray casts skip runs of cells known to be free and below the beam (a distance to the nearest
+  /// wall or outside cell and the highest ground around each cell, both within this many cells;
+  /// docs/simulation.md, "Ray casting"). The skipped cells are stepped through with the same
+  /// arithmetic, so every range is bit-identical to the plain cell-by-cell cast (0), only
+  /// cheaper. In [0, 64].
+  int ray_skip_max_cells = 16;
 
   /// Throws ctxsar::LogicError naming the first field out of range.
   void validate() const;

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/sim/photo_model.hpp>
@@ -8,6 +10,7 @@
 #include <ctxsar/sim/world.hpp>
 #include <filesystem>
 #include <functional>
+#include <random>
 #include <vector>
 
 using ctxsar::LogicError;
@@ -536,4 +539,102 @@ TEST(Simulator, RunsOnTheDefaultWorldWithoutLeavingTheFloor) {
   EXPECT_GT(with_hits, 100);
   EXPECT_GT(sim.distanceTravelled(), 5.0);
   EXPECT_LT(sim.battery(), 1.0);
+}
+
+namespace {
+
+/// A random world for the ray-cast equivalence test: walls of random boxes, smooth random
+/// ground (up to 0.6 m: the horizontal laser at 0.3 m and the pitched tilted one hit it),
+/// rubble (pitch and roll tilt the horizontal laser into the ground) and a few holes.
+WorldSpec randomWorld(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  WorldSpec s;
+  s.w_m = 30.0;
+  s.h_m = 24.0;
+  s.res_m = 0.2;
+  std::vector<std::array<double, 4>> boxes;
+  for (int k = 0; k < 25; ++k) {
+    const double x = 1.0 + 28.0 * u(rng), y = 1.0 + 22.0 * u(rng);
+    const double a = 0.2 + 3.0 * u(rng), b = 0.2 + 0.6 * u(rng);
+    if (std::hypot(x - 3.0, y - 12.0) < 3.0) continue;  // keep the start clear
+    boxes.push_back(k % 2 ? std::array{x, y, x + a, y + b} : std::array{x, y, x + b, y + a});
+  }
+  s.wall = [boxes](double x, double y) {
+    for (const auto& b : boxes)
+      if (x >= b[0] && x <= b[2] && y >= b[1] && y <= b[3]) return true;
+    return false;
+  };
+  const double f1 = 0.2 + u(rng), f2 = 0.2 + u(rng), p1 = 6.0 * u(rng), p2 = 6.0 * u(rng);
+  s.height = [=](double x, double y) {
+    const double z = 0.25 * (1.0 + std::sin(f1 * x + p1) * std::cos(f2 * y + p2)) +
+                     (x > 15.0 && x < 20.0 ? 0.04 * (x - 15.0) : 0.0);
+    return static_cast<std::uint8_t>(std::clamp(z, 0.0, 0.6) / 0.01);
+  };
+  s.roughness = [=](double x, double y) {
+    return static_cast<std::uint8_t>(std::sin(0.7 * x + p2) * std::sin(0.5 * y + p1) > 0.3 ? 200
+                                                                                           : 0);
+  };
+  const double hx = 8.0 + 18.0 * u(rng), hy = 2.0 + 20.0 * u(rng);
+  s.holes = [=](double x, double y) {
+    return static_cast<std::uint8_t>(std::hypot(x - hx, y - hy) < 0.7 ? 0 : 255);
+  };
+  s.events = {{3.0, 6.0, 8.0, 6.0, 16.0, 0.3}, {9.0, 4.0, 13.0, 9.0, 13.0, 0.5}};
+  s.start = {3.0, 12.0, 0.0};
+  return s;
+}
+
+}  // namespace
+
+// The ray-cast acceleration (SimOptions::ray_skip_max_cells) only skips cells the plain loop
+// would have stepped through: every output of every step is bit-identical to the plain cast's.
+TEST(Simulator, SkippingRayCastGivesExactlyThePlainCastsOutputs) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const World w = makeWorld(randomWorld(seed));
+    SimOptions plain_o;
+    plain_o.ray_skip_max_cells = 0;
+    plain_o.tilt_rough_std_rad = 0.2;  // rock the horizontal laser into the ground often
+    SimOptions fast_o = plain_o;
+    fast_o.ray_skip_max_cells = seed % 2 ? 16 : 5;
+    Simulator plain(w, plain_o, seed), fast(w, fast_o, seed);
+    std::mt19937_64 rng(100 + seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int ground_hits = 0;
+    for (int k = 0; k < 400 && plain.alive(); ++k) {
+      const auto& scan = plain.lastOutput().scan;
+      double front = 20.0;
+      for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+        const double a = scan.angleOf(static_cast<int>(i));
+        if (std::fabs(a) < 0.4 && scan.isHit(i))
+          front = std::min(front, static_cast<double>(scan.ranges_m[i]));
+      }
+      const SimCommand cmd = front < 1.0 ? SimCommand{0.0, 1.5} : SimCommand{0.8, 0.6 * u(rng)};
+      const StepOutput& a = plain.step(cmd);
+      const StepOutput& b = fast.step(cmd);
+      ASSERT_TRUE(a == b) << "seed " << seed << ", step " << k;
+      ASSERT_EQ(plain.truePose().x_m, fast.truePose().x_m);
+      for (std::size_t i = 0; i < a.scan.ranges_m.size(); ++i)
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(a.scan.ranges_m[i]),
+                  std::bit_cast<std::uint32_t>(b.scan.ranges_m[i]));
+      ground_hits += static_cast<int>(a.tilted.hits.size());
+    }
+    EXPECT_GT(ground_hits, 1000) << "seed " << seed;
+  }
+}
+
+TEST(Simulator, SkippingRayCastGivesExactlyThePlainCastsOutputsOnTheDefaultWorld) {
+  const World w = World::load(std::filesystem::path(CTXSAR_SOURCE_DIR) / "maps" /
+                              "german_open_2008" / "world.yaml");
+  SimOptions plain_o;
+  plain_o.ray_skip_max_cells = 0;
+  Simulator plain(w, plain_o, 2008), fast(w, SimOptions{}, 2008);
+  for (int k = 0; k < 600 && plain.alive(); ++k) {
+    const auto& scan = plain.lastOutput().scan;
+    double front = 20.0;
+    for (std::size_t i = 115; i < 156 && i < scan.ranges_m.size(); ++i)
+      if (scan.isHit(i)) front = std::min(front, static_cast<double>(scan.ranges_m[i]));
+    const SimCommand cmd = front < 1.2 ? SimCommand{0.0, 1.0} : SimCommand{0.5, 0.0};
+    ASSERT_TRUE(plain.step(cmd) == fast.step(cmd)) << "step " << k;
+  }
+  EXPECT_GT(plain.distanceTravelled(), 5.0);
 }
