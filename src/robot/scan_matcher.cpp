@@ -112,7 +112,7 @@ struct ScanMatcher::LocalMap {
     for (std::size_t i = 0; i < all.size(); ++i) points[fill[cell_of[i]]++] = all[i];
   }
   /// The nearest reference point within `gate` of q, or nullptr.
-  const RefPoint* nearest(const Eigen::Vector2d& q, double gate) const {
+  const RefPoint* nearest(const Eigen::Vector2d& q, double gate, bool exhaustive) const {
     if (width == 0) return nullptr;
     const int x_lo = std::max(0, static_cast<int>(std::floor((q.x() - gate - x0_m) / kCellM)));
     const int x_hi =
@@ -121,18 +121,70 @@ struct ScanMatcher::LocalMap {
     const int y_hi =
         std::min(height - 1, static_cast<int>(std::floor((q.y() + gate - y0_m) / kCellM)));
     if (x_lo > x_hi || y_lo > y_hi) return nullptr;  // the gate misses the map's box
-    const RefPoint* best = nullptr;
-    double best_d2 = gate * gate;
-    for (int cy = y_lo; cy <= y_hi; ++cy) {
-      const std::size_t row = static_cast<std::size_t>(cy) * width;
-      for (std::uint32_t i = cell_start[row + x_lo]; i < cell_start[row + x_hi + 1]; ++i) {
-        const double d2 = (points[i].p - q).squaredNorm();
-        if (d2 < best_d2) {
-          best_d2 = d2;
-          best = &points[i];
+    // The answer is the point of least (d2, index) with d2 < gate^2: the first nearest point
+    // of a row-major scan of the cells (points are stored in that order). The cell of q (when
+    // in the box) is read first; every other cell only if the nearest point of its square could
+    // still be at least as near as the best so far (the bound is shrunk by a relative 1e-9 and
+    // 1e-12 m^2 so that rounding never prunes a cell holding a tie). Ties go to the lower index, so
+    // the order of the reads does not change the answer.
+    if (exhaustive) {  // the reference: every cell of the gate, rows in order
+      const RefPoint* best = nullptr;
+      double best_d2 = gate * gate;
+      for (int cy = y_lo; cy <= y_hi; ++cy) {
+        const std::size_t row = static_cast<std::size_t>(cy) * width;
+        for (std::uint32_t i = cell_start[row + x_lo]; i < cell_start[row + x_hi + 1]; ++i) {
+          const double d2 = (points[i].p - q).squaredNorm();
+          if (d2 < best_d2) {
+            best_d2 = d2;
+            best = &points[i];
+          }
         }
       }
+      return best;
     }
+    std::uint32_t best_i = 0;
+    double best_d2 = gate * gate;
+    bool found = false;
+    const auto scanCell = [&](std::size_t k) {
+      for (std::uint32_t i = cell_start[k]; i < cell_start[k + 1]; ++i) {
+        const double d2 = (points[i].p - q).squaredNorm();
+        if (d2 < best_d2 || (found && d2 == best_d2 && i < best_i)) {
+          best_d2 = d2;
+          best_i = i;
+          found = true;
+        }
+      }
+    };
+    const double fx = (q.x() - x0_m) / kCellM, fy = (q.y() - y0_m) / kCellM;
+    const int qx = static_cast<int>(std::floor(fx)), qy = static_cast<int>(std::floor(fy));
+    const bool q_inside = qx >= x_lo && qx <= x_hi && qy >= y_lo && qy <= y_hi;
+    int wx_lo = x_lo, wx_hi = x_hi, wy_lo = y_lo, wy_hi = y_hi;
+    if (q_inside) {
+      scanCell(static_cast<std::size_t>(qy) * width + qx);
+      if (found) {  // only the cells within the best distance (and a margin) are left
+        const double r = std::sqrt(best_d2) * (1.0 + 1e-9) + 1e-6;
+        wx_lo = std::max(x_lo, static_cast<int>(std::floor((q.x() - r - x0_m) / kCellM)));
+        wx_hi = std::min(x_hi, static_cast<int>(std::floor((q.x() + r - x0_m) / kCellM)));
+        wy_lo = std::max(y_lo, static_cast<int>(std::floor((q.y() - r - y0_m) / kCellM)));
+        wy_hi = std::min(y_hi, static_cast<int>(std::floor((q.y() + r - y0_m) / kCellM)));
+      }
+    }
+    for (int cy = wy_lo; cy <= wy_hi; ++cy) {
+      // Distance from q to the cell row's band, then to each cell's square.
+      const double by0 = y0_m + cy * kCellM;
+      const double dy = std::max({by0 - q.y(), 0.0, q.y() - (by0 + kCellM)});
+      const double dy2 = dy * dy;
+      if (dy2 * (1.0 - 1e-9) > best_d2 + 1e-12) continue;
+      const std::size_t row = static_cast<std::size_t>(cy) * width;
+      for (int cx = wx_lo; cx <= wx_hi; ++cx) {
+        if (q_inside && cx == qx && cy == qy) continue;
+        const double bx0 = x0_m + cx * kCellM;
+        const double dx = std::max({bx0 - q.x(), 0.0, q.x() - (bx0 + kCellM)});
+        if ((dx * dx + dy2) * (1.0 - 1e-9) > best_d2 + 1e-12) continue;
+        scanCell(row + cx);
+      }
+    }
+    const RefPoint* best = found ? &points[best_i] : nullptr;
     return best;
   }
 };
@@ -261,7 +313,7 @@ ScanMatchResult ScanMatcher::align(const LaserScan& scan, const Pose2D& initial_
     for (const Eigen::Vector2d& q : sp.points) {
       const Eigen::Vector2d rq = rot * q;
       const Eigen::Vector2d w = rq + t;
-      const RefPoint* ref = map_->nearest(w, gate);
+      const RefPoint* ref = map_->nearest(w, gate, options_.exhaustive_nearest);
       if (ref == nullptr) continue;
       const double e = ref->n.dot(w - ref->p);
       // d(w)/d(yaw) = perp(R q) = (-rq.y, rq.x).

@@ -37,6 +37,10 @@ struct ScanMatcherOptions {
   /// look like progress.
   double match_translation_m = 0.08;
   double match_rotation_rad = 0.08;
+  /// Computation only: true reads every point within the gate for each nearest-neighbour query
+  /// (the reference); false (the default) reads the query's own cell first and then only the
+  /// cells that could still hold a nearer point, with the same answers, ties included.
+  bool exhaustive_nearest = false;
 };
 
 /// Table 2's `scan_match` switch, set by the context layer.

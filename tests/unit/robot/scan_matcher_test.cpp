@@ -221,5 +221,45 @@ TEST(ScanMatcher, BadOptionsAndInputsThrow) {
   EXPECT_THROW(m.update(castScan(room(), Pose2D{4, 3, 0}), Pose2D{0, std::nan(""), 0}), InputError);
 }
 
+// The pruned nearest-neighbour search (the default) answers exactly what reading every point
+// of the gate answers: along a noisy drive with drifting odometry, every match of the two
+// matchers gives the same pose, covariance and counts, bit for bit.
+TEST(ScanMatcher, PrunedNearestSearchMatchesTheExhaustiveOne) {
+  for (const unsigned seed : {3u, 17u}) {
+    ScanMatcherOptions fast_o;
+    fast_o.match_translation_m = 0.0;
+    fast_o.match_rotation_rad = 0.0;
+    ScanMatcherOptions ref_o = fast_o;
+    ref_o.exhaustive_nearest = true;
+    ScanMatcher fast(fast_o), ref(ref_o);
+    std::mt19937 rng(seed), odo(seed + 1);
+    std::normal_distribution<double> n(0.0, 1.0);
+    Pose2D truth{2.0, 2.0, 0.3}, odom = truth;
+    int accepted = 0;
+    for (int step = 0; step < 60; ++step) {
+      const Pose2D delta{0.12, 0.0, step % 20 < 10 ? 0.05 : -0.04};
+      truth = compose(truth, delta);
+      if (truth.x_m > 10.5 || truth.x_m < 1.5 || truth.y_m > 6.5 || truth.y_m < 1.5)
+        truth.yaw_rad += M_PI / 2;  // turn away from the walls
+      odom = compose(odom, Pose2D{delta.x_m * (1.04 + 0.02 * n(odo)), 0.01 * n(odo),
+                                  delta.yaw_rad + 0.6 * kDeg});
+      const LaserScan scan = castScan(room(), truth, 0.01, &rng);
+      const ScanMatchResult a = fast.update(scan, odom);
+      const ScanMatchResult b = ref.update(scan, odom);
+      ASSERT_EQ(a.pose.x_m, b.pose.x_m) << "seed " << seed << ", step " << step;
+      ASSERT_EQ(a.pose.y_m, b.pose.y_m);
+      ASSERT_EQ(a.pose.yaw_rad, b.pose.yaw_rad);
+      ASSERT_EQ(a.status, b.status);
+      ASSERT_EQ(a.iterations, b.iterations);
+      ASSERT_EQ(a.correspondences, b.correspondences);
+      ASSERT_EQ(a.rms_residual_m, b.rms_residual_m);
+      ASSERT_EQ(a.covariance, b.covariance);
+      accepted += a.accepted;
+    }
+    EXPECT_GT(accepted, 50) << "seed " << seed;
+    EXPECT_EQ(fast.keyframeCount(), ref.keyframeCount());
+  }
+}
+
 }  // namespace
 }  // namespace ctxsar::robot
