@@ -6,6 +6,7 @@
 #include <ctxsar/context/snapshot_json.hpp>
 #include <ctxsar/core/error.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -198,7 +199,11 @@ foreign_t pl_plan(term_t a0, int, control_t) {
          unifyPos(a0 + 1, s->plan[0].x_m, s->plan[0].y_m);
 }
 
-foreign_t pl_detectedVictim(term_t a0, int, control_t ctx) {
+// ?Id over one of the snapshot's id lists, in order (detectedVictim/1 over the detections,
+// '$frontier'/1 over the frontiers, for frontier/1 at a prompt where no frontier is being
+// evaluated): a given id succeeds when the list has it; an unbound one enumerates them.
+template <auto kList>
+foreign_t pl_snapshot_id(term_t a0, int, control_t ctx) {
   std::size_t i = 0;
   switch (PL_foreign_control(ctx)) {
     case PL_FIRST_CALL: i = 0; break;
@@ -206,14 +211,15 @@ foreign_t pl_detectedVictim(term_t a0, int, control_t ctx) {
     case PL_PRUNED: return TRUE;
   }
   SNAPSHOT_OR_RAISE;
+  const auto& list = s->*kList;
   if (!PL_is_variable(a0)) {
     int id;
     if (!getId(a0, id)) return FALSE;
-    return s->detection(id) != nullptr;
+    return std::any_of(list.begin(), list.end(), [id](const auto& e) { return e.id == id; });
   }
-  if (i >= s->detections.size()) return FALSE;
-  if (!PL_unify_integer(a0, s->detections[i].id)) return FALSE;
-  if (i + 1 < s->detections.size()) PL_retry(static_cast<intptr_t>(i + 1));
+  if (i >= list.size()) return FALSE;
+  if (!PL_unify_integer(a0, list[i].id)) return FALSE;
+  if (i + 1 < list.size()) PL_retry(static_cast<intptr_t>(i + 1));
   return TRUE;
 }
 
@@ -258,27 +264,6 @@ foreign_t pl_critical(term_t a0, int, control_t) {
   for (const auto& c : s->critical)
     if (std::hypot(c.x_m - x, c.y_m - y) <= kCriticalRadiusM) return TRUE;
   return FALSE;
-}
-
-// '$frontier'(?F): the snapshot's frontier ids, in order (frontier/1 at a prompt, where no
-// frontier is being evaluated).
-foreign_t pl_frontier_id(term_t a0, int, control_t ctx) {
-  std::size_t i = 0;
-  switch (PL_foreign_control(ctx)) {
-    case PL_FIRST_CALL: i = 0; break;
-    case PL_REDO: i = static_cast<std::size_t>(PL_foreign_context(ctx)); break;
-    case PL_PRUNED: return TRUE;
-  }
-  SNAPSHOT_OR_RAISE;
-  if (!PL_is_variable(a0)) {
-    int id;
-    if (!getId(a0, id)) return FALSE;
-    return s->frontier(id) != nullptr;
-  }
-  if (i >= s->frontiers.size()) return FALSE;
-  if (!PL_unify_integer(a0, s->frontiers[i].id)) return FALSE;
-  if (i + 1 < s->frontiers.size()) PL_retry(static_cast<intptr_t>(i + 1));
-  return TRUE;
 }
 
 foreign_t pl_frontierPos(term_t a0, int, control_t) {
@@ -347,7 +332,7 @@ void registerForeignPredicates() {
       {"now", 1, pl_now, 0},
       {"robotPose", 2, pl_robotPose, 0},
       {"plan", 2, pl_plan, 0},
-      {"detectedVictim", 1, pl_detectedVictim, PL_FA_NONDETERMINISTIC},
+      {"detectedVictim", 1, pl_snapshot_id<&ContextSnapshot::detections>, PL_FA_NONDETERMINISTIC},
       {"detectedVictimPos", 2, pl_detectedVictimPos, 0},
       {"victimElevation", 2, pl_victimElevation, 0},
       {"currentVictim", 1, pl_currentVictim, 0},
@@ -357,7 +342,7 @@ void registerForeignPredicates() {
       {"critical", 1, pl_critical, 0},
       {"frontierPos", 2, pl_frontierPos, 0},
       {"$set_snapshot", 2, pl_set_snapshot, 0},
-      {"$frontier", 1, pl_frontier_id, PL_FA_NONDETERMINISTIC},
+      {"$frontier", 1, pl_snapshot_id<&ContextSnapshot::frontiers>, PL_FA_NONDETERMINISTIC},
   };
 
   for (const auto& e : entries)

@@ -127,6 +127,17 @@ TEST(Functions, ElevationCriticalAndFrontiers) {
   EXPECT_EQ(ask(s, "critical(frontierPos(9))"), Strings{"true"});
   EXPECT_TRUE(ask(s, "frontierPos(99, _)").empty());
   EXPECT_TRUE(ask(s, "frontier(_)").empty());  // no frontier is being evaluated
+  // What the prompt's frontier/1 enumerates: every frontier id, in order; a given id is checked.
+  ASSERT_FALSE(s.frontiers.empty());
+  s.frontiers.push_back({41, {1.0, 1.0}});
+  s.frontiers.push_back({40, {2.0, 2.0}});
+  std::string ids;
+  for (const auto& f : s.frontiers) ids += (ids.empty() ? "" : ",") + std::to_string(f.id);
+  EXPECT_EQ(ask(s, "findall(F, ctxsar_fn:'$frontier'(F), Fs)"), Strings{"Fs = [" + ids + "]"});
+  EXPECT_EQ(ask(s, "ctxsar_fn:'$frontier'(40)"), Strings{"true"});
+  EXPECT_TRUE(ask(s, "ctxsar_fn:'$frontier'(39)").empty());
+  s.frontiers.clear();
+  EXPECT_TRUE(ask(s, "ctxsar_fn:'$frontier'(_)").empty());
 }
 
 TEST(Functions, WrongArgumentTypesRaisePrologErrors) {
