@@ -13,6 +13,7 @@ ctxsar_library(experiment
 # separate target, not exported: it draws with cairo (a private dependency that a robot project
 # using find_package(ctxsar) should not need) and runs the ctxsar binary.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 add_library(ctxsar_experiment_campaign STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/campaign.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/mission_runner.cpp
@@ -21,5 +22,8 @@ add_library(ctxsar_experiment_campaign STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/report.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/figures.cpp)
 add_library(ctxsar::experiment_campaign ALIAS ctxsar_experiment_campaign)
-target_link_libraries(ctxsar_experiment_campaign PUBLIC ctxsar::experiment PRIVATE PkgConfig::CAIRO)
+target_link_libraries(ctxsar_experiment_campaign PUBLIC ctxsar::experiment
+  PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG)
+# The font helper shared with the mission's pictures (src/mission/sans_font.hpp).
+target_include_directories(ctxsar_experiment_campaign PRIVATE ${PROJECT_SOURCE_DIR}/src)
 ctxsar_target_defaults(ctxsar_experiment_campaign)

@@ -6,6 +6,8 @@
 
 #include <cairo.h>
 
+#include "mission/sans_font.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -49,9 +51,7 @@ void writePng(cairo_surface_t* s, const fs::path& png) {
 /// Text with its anchor: ax, ay in [0, 1] (0: left/top, 0.5 centre, 1 right/bottom).
 void text(cairo_t* cr, double x, double y, const std::string& s, double ax, double ay,
           double size = 15, bool bold = false, double angle = 0) {
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
+  mission::selectSansFont(cr, size, bold);
   cairo_text_extents_t e;
   cairo_text_extents(cr, s.c_str(), &e);
   cairo_save(cr);

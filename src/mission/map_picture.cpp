@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <ctxsar/core/error.hpp>
 #include "png_writer.hpp"
+#include "sans_font.hpp"
 #include <ctxsar/mission/map_picture.hpp>
 #include <memory>
 #include <string>
@@ -411,9 +412,7 @@ void drawMarks(cairo_t* cr, const MapPicture& p, const MapPictureLayout& L) {
 // ---- title, legend, scale bar ----
 
 void text(cairo_t* cr, double x, double y, const std::string& s, double size, bool bold = false) {
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
+  selectSansFont(cr, size, bold);
   cairo_move_to(cr, x, y);
   cairo_show_text(cr, s.c_str());
 }
@@ -526,8 +525,7 @@ void drawPanel(cairo_t* cr, const MapPicture& p, const MapPictureLayout& L) {
   text(cr, x0, by - 6, "0", 12.0);
   const std::string label = metres(bar_m);
   cairo_text_extents_t ext;
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 12.0);
+  selectSansFont(cr, 12.0);
   cairo_text_extents(cr, label.c_str(), &ext);
   text(cr, x0 + bar_px - ext.width / 2, by - 6, label, 12.0);
   char buf[96];

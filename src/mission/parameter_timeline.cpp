@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <ctxsar/core/error.hpp>
 #include "png_writer.hpp"
+#include "sans_font.hpp"
 #include <ctxsar/mission/parameter_timeline.hpp>
 #include <fstream>
 #include <map>
@@ -114,11 +115,7 @@ void setColour(cairo_t* cr, Rgb c, double alpha = 1.0) {
   cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
 }
 
-void font(cairo_t* cr, double size, bool bold = false) {
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-}
+void font(cairo_t* cr, double size, bool bold = false) { selectSansFont(cr, size, bold); }
 
 double textWidth(cairo_t* cr, const std::string& s) {
   cairo_text_extents_t e;
