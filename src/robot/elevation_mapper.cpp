@@ -6,8 +6,10 @@
 #include <cstdint>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/robot/elevation_mapper.hpp>
+
 #include <string>
 #include <unordered_set>
+#include "lazy_octree.hpp"
 
 namespace ctxsar::robot {
 namespace {
@@ -222,7 +224,7 @@ struct ElevationMapper::Impl {
     tree.setProbHit(o.prob_hit);
     tree.setProbMiss(o.prob_miss);
   }
-  octomap::OcTree tree;
+  LazyOcTree tree;
   ZStatTable z_stats;
   CriticalLayer critical;
   bool bitmap_ok = true;  // false once the critical box outgrew kMaxBits: isCritical uses the set
@@ -441,7 +443,11 @@ bool ElevationMapper::integrate(const TiltedScanCloud& cloud) {
       occupied = true;
       continue;
     }
-    t.updateNode(unpack(k), occupied);
+    if (opt.eager_octree) {
+      t.updateNode(unpack(k), occupied);
+    } else {
+      t.updateLeaf(unpack(k), occupied);
+    }
   }
   return true;
 }

@@ -73,6 +73,10 @@ struct ElevationMapperOptions {
   double min_travel_m = 0.1;
   double min_turn_rad = 0.035;  ///< 2°
   int max_skipped_sweeps = 9;   ///< a standing robot still integrates every 10th sweep
+  /// Computation only: true updates voxels with OcTree::updateNode (inner nodes refreshed, equal
+  /// siblings pruned: the reference); false (the default) updates the leaves alone, which gives
+  /// every voxel the same value, hence the same detections, in a larger tree (docs/elevation.md).
+  bool eager_octree = false;
 };
 
 /// The module's switch (Table 2, module "mapper": `elevation_mapper`), set each context cycle.

@@ -289,6 +289,49 @@ TEST(ElevationMapper, ThrottledDrivesDetectWhatUnthrottledOnesDo) {
   }
 }
 
+// Leaf-only updates (the default) give every voxel the value OcTree::updateNode gives it: a
+// weaving drive over every course, every sweep integrated, gives the same detections after
+// every sweep, the same ground heights on a 2 cm lattice and the same critical cells as the
+// eager reference; only the tree is larger (equal siblings are not pruned).
+TEST(ElevationMapper, LeafUpdatesGiveTheEagerOcTreesVoxels) {
+  const std::pair<const char*, Ground> courses[] = {
+      {"ramp10", ramp(0.4, 10.0)}, {"ramp25", ramp(0.4, 25.0)}, {"stairs", stairs}, {"hole", hole}};
+  for (const auto& [name, ground] : courses) {
+    SCOPED_TRACE(name);
+    ElevationMapperOptions lazy_o = testOptions(ElevationRayMode::kShortRays);
+    lazy_o.min_travel_m = 0.0;
+    lazy_o.min_turn_rad = 0.0;
+    ElevationMapperOptions eager_o = lazy_o;
+    eager_o.eager_octree = true;
+    ElevationMapper lazy(lazy_o), eager(eager_o);
+    for (int k = 0; k <= 120; ++k) {
+      // Back and forth over the course, weaving, so voxels are seen again and again.
+      const double x = -2.0 + 3.0 * std::fabs(std::sin(k * 0.04)), y = 0.3 * std::sin(k * 0.3);
+      const Pose2D p{x, y, 0.2 * std::sin(k * 0.17) + (k % 40 < 20 ? 0.0 : 0.1)};
+      const TiltedScanCloud cloud = sweep(ground, p);
+      ASSERT_EQ(lazy.integrate(cloud), eager.integrate(cloud));
+      const ElevationDetections a = lazy.detectAhead(p, cloud.sensor_origin.z_m);
+      const ElevationDetections b = eager.detectAhead(p, cloud.sensor_origin.z_m);
+      ASSERT_EQ(a, b) << "sweep " << k;
+    }
+    int known = 0;
+    for (double gx = -1.0; gx <= 3.0; gx += 0.02) {
+      for (double gy = -1.0; gy <= 1.0; gy += 0.02) {
+        double za = 0.0, zb = 0.0;
+        const bool ka = lazy.groundHeight(gx, gy, 0.0, za),
+                   kb = eager.groundHeight(gx, gy, 0.0, zb);
+        ASSERT_EQ(ka, kb) << gx << ", " << gy;
+        if (ka) ASSERT_EQ(za, zb) << gx << ", " << gy;
+        known += ka;
+      }
+    }
+    EXPECT_GT(known, 1000);
+    EXPECT_EQ(lazy.criticalCount(), eager.criticalCount());
+    EXPECT_EQ(lazy.criticalNear(1.0, 0.0, 5.0), eager.criticalNear(1.0, 0.0, 5.0));
+    EXPECT_GT(lazy.octreeLeafCount(), eager.octreeLeafCount()) << lazy.octreeLeafCount() << " vs " << eager.octreeLeafCount();
+  }
+}
+
 TEST(ElevationMapper, ThrottleSkipsSweepsFromTheSameSpotButNotTooMany) {
   ElevationMapper m(testOptions(ElevationRayMode::kShortRays));
   const TiltedScanCloud here = sweep(stairs, {0.0, 0.0, 0.0});
