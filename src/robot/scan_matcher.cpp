@@ -243,7 +243,7 @@ void ScanMatcher::reset() {
 void ScanMatcher::addKeyframe(const LaserScan& scan, const Pose2D& pose) {
   validateInputs(scan, pose);
   const ScanPoints sp = robotFramePoints(scan);
-  const Eigen::Rotation2Dd rot(pose.yaw_rad);
+  const Eigen::Matrix2d rot = Eigen::Rotation2Dd(pose.yaw_rad).toRotationMatrix();
   const Eigen::Vector2d t(pose.x_m, pose.y_m);
   std::vector<Eigen::Vector2d> world(sp.points.size());
   for (std::size_t i = 0; i < sp.points.size(); ++i) world[i] = rot * sp.points[i] + t;
@@ -303,7 +303,9 @@ ScanMatchResult ScanMatcher::align(const LaserScan& scan, const Pose2D& initial_
   Eigen::Vector3d eigvals = Eigen::Vector3d::Zero();
   int iter = 0;
   for (iter = 1; iter <= options_.max_iterations; ++iter) {
-    const Eigen::Rotation2Dd rot(x.z());
+    // Rotation2D's operator* rebuilds the matrix (a sin and a cos) for every point: build it
+    // once (the same matrix, the same products).
+    const Eigen::Matrix2d rot = Eigen::Rotation2Dd(x.z()).toRotationMatrix();
     const Eigen::Vector2d t(x.x(), x.y());
     H.setZero();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
