@@ -129,6 +129,16 @@ struct Simulator::Impl {
   // that is <= 0; ground_max_m[i] = the highest ground_m within ray_skip_max_cells of cell i.
   std::vector<std::uint8_t> skip;
   std::vector<float> ground_max_m;
+  // Per-beam constants of the two lasers, computed once with the expressions the scans used to
+  // evaluate every step (the same values, bit for bit).
+  std::vector<double> h_cos_phi, h_sin_phi;  // horizontal beam i: cos and sin of its bearing
+  struct TiltedBeam {
+    double psi_r = 0.0;      ///< bearing in the robot frame
+    double e0 = 0.0;         ///< elevation without the base's pitch and roll
+    double cos_psi_r = 0.0;  ///< cos(psi_r), sin(psi_r)
+    double sin_psi_r = 0.0;
+  };
+  std::vector<TiltedBeam> tilted_beams;
   std::vector<Victim> victims;
   std::vector<CommStation> stations;
   std::vector<SimEvent> events;  // the world's and the injected ones, by time (stable)
@@ -189,6 +199,26 @@ struct Simulator::Impl {
     odom = pose;
     next_fp_id = static_cast<int>(victims.size());
     buildSkip();
+    const double angle_min = -o.laser_fov_rad / 2.0;
+    const double increment = o.laser_fov_rad / (o.laser_beams - 1);
+    for (int i = 0; i < o.laser_beams; ++i) {
+      const double phi = angle_min + static_cast<double>(i) * increment;
+      h_cos_phi.push_back(std::cos(phi));
+      h_sin_phi.push_back(std::sin(phi));
+    }
+    const double ca = std::cos(o.tilted_pitch_rad), sa = std::sin(o.tilted_pitch_rad);
+    for (int i = 0; i < o.tilted_beams; ++i) {
+      const double phi = o.tilted_beams == 1 ? 0.0
+                                             : -o.tilted_fov_rad / 2.0 +
+                                                   i * o.tilted_fov_rad / (o.tilted_beams - 1);
+      const double dx = ca * std::cos(phi), dy = std::sin(phi), dz = -sa * std::cos(phi);
+      TiltedBeam b;
+      b.psi_r = std::atan2(dy, dx);
+      b.e0 = std::atan2(dz, std::hypot(dx, dy));
+      b.cos_psi_r = std::cos(b.psi_r);
+      b.sin_psi_r = std::sin(b.psi_r);
+      tilted_beams.push_back(b);
+    }
   }
 
   /// Fills skip and ground_max_m (see their comment). The Chebyshev distance transform is
@@ -623,7 +653,7 @@ struct Simulator::Impl {
     const double sigma = o.laser_noise_std_m + o.laser_rough_noise_std_m * r_here * speed_frac;
     for (int i = 0; i < o.laser_beams; ++i) {
       const double phi = s.angleOf(i);
-      const double e = pitch_rad * std::cos(phi) + roll_rad * std::sin(phi);
+      const double e = pitch_rad * h_cos_phi[i] + roll_rad * h_sin_phi[i];
       const double tan_e = std::tan(e);
       const RayHit h = cast(pose.x_m, pose.y_m, z0, pose.yaw_rad + phi, tan_e,
                             o.laser_range_m * std::cos(e), true);
@@ -639,15 +669,9 @@ struct Simulator::Impl {
     tw.no_returns.clear();
     const double z0 = groundAt(pose.x_m, pose.y_m) + o.tilted_height_m;
     tw.sensor_origin = {pose.x_m, pose.y_m, z0};
-    const double ca = std::cos(o.tilted_pitch_rad), sa = std::sin(o.tilted_pitch_rad);
-    for (int i = 0; i < o.tilted_beams; ++i) {
-      const double phi = o.tilted_beams == 1 ? 0.0
-                                             : -o.tilted_fov_rad / 2.0 +
-                                                   i * o.tilted_fov_rad / (o.tilted_beams - 1);
-      const double dx = ca * std::cos(phi), dy = std::sin(phi), dz = -sa * std::cos(phi);
-      const double psi_r = std::atan2(dy, dx);
-      const double e = std::atan2(dz, std::hypot(dx, dy)) + pitch_rad * std::cos(psi_r) +
-                       roll_rad * std::sin(psi_r);
+    for (const TiltedBeam& b : tilted_beams) {
+      const double psi_r = b.psi_r;
+      const double e = b.e0 + pitch_rad * b.cos_psi_r + roll_rad * b.sin_psi_r;
       const double tan_e = std::tan(e), psi = pose.yaw_rad + psi_r;
       const double hmax = o.tilted_range_m * std::cos(e);
       const RayHit h = cast(pose.x_m, pose.y_m, z0, psi, tan_e, hmax, true);
