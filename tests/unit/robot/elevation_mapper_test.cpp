@@ -321,7 +321,9 @@ TEST(ElevationMapper, LeafUpdatesGiveTheEagerOcTreesVoxels) {
         const bool ka = lazy.groundHeight(gx, gy, 0.0, za),
                    kb = eager.groundHeight(gx, gy, 0.0, zb);
         ASSERT_EQ(ka, kb) << gx << ", " << gy;
-        if (ka) ASSERT_EQ(za, zb) << gx << ", " << gy;
+        if (ka) {
+          ASSERT_EQ(za, zb) << gx << ", " << gy;
+        }
         known += ka;
       }
     }
