@@ -62,6 +62,14 @@ octomap::OcTreeKey unpack(std::uint64_t p) {
                             static_cast<octomap::key_type>(p));
 }
 
+// Fibonacci hashing: the top bits of key * 2^64 / golden ratio pick one of 2^(64 - shift)
+// slots. (Bits 20 and up of the product, used before, depend only on the key's bits below
+// them: for the tables' first sizes only on the packed z and y, so voxels differing in x alone
+// collided into long probe chains.) The slots only speed up lookups; nothing depends on them.
+std::size_t fibonacciSlot(std::uint64_t key, int shift) {
+  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> shift);
+}
+
 // The per-voxel z statistics: an open-addressing hash table (linear probing, power-of-two size,
 // at most half full) from packed keys. Entries are never removed (clear() drops the table).
 class ZStatTable {
@@ -88,17 +96,19 @@ class ZStatTable {
   };
   std::size_t find(std::uint64_t key) const {
     const std::size_t mask = slots_.size() - 1;
-    std::size_t i = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+    std::size_t i = fibonacciSlot(key, shift_);
     while (slots_[i].key != kEmpty && slots_[i].key != key) i = (i + 1) & mask;
     return i;
   }
   void grow() {
     std::vector<Slot> old = std::move(slots_);
     slots_.assign(std::max<std::size_t>(1024, 2 * old.size()), Slot{});
+    shift_ = 64 - std::countr_zero(slots_.size());
     for (const Slot& s : old)
       if (s.key != kEmpty) slots_[find(s.key)] = s;
   }
   std::vector<Slot> slots_;
+  int shift_ = 64;
   std::size_t size_ = 0;
 };
 
@@ -175,12 +185,13 @@ class KeySet {
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
   std::size_t slot(std::uint64_t key) const {
     const std::size_t mask = slots_.size() - 1;
-    std::size_t i = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+    std::size_t i = fibonacciSlot(key, shift_);
     while (slots_[i] != kEmpty && slots_[i] != key) i = (i + 1) & mask;
     return i;
   }
   void grow() {
     slots_.assign(std::max<std::size_t>(4096, 2 * slots_.size()), kEmpty);
+    shift_ = 64 - std::countr_zero(slots_.size());
     used_.clear();
     for (const std::uint64_t k : order_) {
       const std::size_t i = slot(k);
@@ -189,6 +200,7 @@ class KeySet {
     }
   }
   std::vector<std::uint64_t> slots_;
+  int shift_ = 64;
   std::vector<std::size_t> used_;     // the slots holding a key
   std::vector<std::uint64_t> order_;  // the keys in insertion order
 };
