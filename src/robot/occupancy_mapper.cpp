@@ -218,19 +218,26 @@ bool OccupancyMapper::integrate(const LaserScan& scan, const Pose2D& robot_pose)
     clampCell(ex, ey);
     // Bresenham from the first cell to the end cell; the end cell is a hit or, without a
     // return (or beyond the border), the last free cell.
+    // Both ends are on the grid (clamped), and the walk stays in their bounding box: only the
+    // cell index is stepped (a cell's index is unique), with no bounds test and no call.
     const long dx = std::labs(ex - x), dy = -std::labs(ey - y);
-    const long stepx = x < ex ? 1 : -1, stepy = y < ey ? 1 : -1;
+    const std::ptrdiff_t step_x = x < ex ? 1 : -1;
+    const std::ptrdiff_t step_y = (y < ey ? 1 : -1) * static_cast<std::ptrdiff_t>(g.width);
+    std::ptrdiff_t index = static_cast<std::ptrdiff_t>(y) * g.width + x;
+    const std::ptrdiff_t end_index = static_cast<std::ptrdiff_t>(ey) * g.width + ex;
+    std::uint8_t* const marks = scan_mark_.data();
     long err = dx + dy;
-    while (x != ex || y != ey) {
-      mark(x, y, kMarkMiss);
+    while (index != end_index) {
+      if (marks[index] == 0) scan_touched_.push_back(static_cast<std::uint32_t>(index));
+      marks[index] |= kMarkMiss;
       const long e2 = 2 * err;
       if (e2 >= dy) {
         err += dy;
-        x += stepx;
+        index += step_x;
       }
       if (e2 <= dx) {
         err += dx;
-        y += stepy;
+        index += step_y;
       }
     }
     mark(ex, ey, hit && ends_inside ? kMarkHit : kMarkMiss);
