@@ -63,6 +63,14 @@ ScanPoints robotFramePoints(const LaserScan& scan) {
 
 double angleDiff(double a, double b) { return std::remainder(a - b, 2.0 * M_PI); }
 
+/// static_cast<int>(std::floor(v)) without libm's call: truncation, less one below zero. The
+/// same value for every v of magnitude below 1e9 (far beyond any map); others take std::floor.
+int floorToInt(double v) {
+  if (!(std::fabs(v) < 1e9)) return static_cast<int>(std::floor(v));
+  const int i = static_cast<int>(v);
+  return i - (v < static_cast<double>(i) ? 1 : 0);
+}
+
 }  // namespace
 
 /// Keyframes in the world frame and a dense grid over their points (cells of kCellM, the
@@ -114,12 +122,10 @@ struct ScanMatcher::LocalMap {
   /// The nearest reference point within `gate` of q, or nullptr.
   const RefPoint* nearest(const Eigen::Vector2d& q, double gate, bool exhaustive) const {
     if (width == 0) return nullptr;
-    const int x_lo = std::max(0, static_cast<int>(std::floor((q.x() - gate - x0_m) / kCellM)));
-    const int x_hi =
-        std::min(width - 1, static_cast<int>(std::floor((q.x() + gate - x0_m) / kCellM)));
-    const int y_lo = std::max(0, static_cast<int>(std::floor((q.y() - gate - y0_m) / kCellM)));
-    const int y_hi =
-        std::min(height - 1, static_cast<int>(std::floor((q.y() + gate - y0_m) / kCellM)));
+    const int x_lo = std::max(0, floorToInt((q.x() - gate - x0_m) / kCellM));
+    const int x_hi = std::min(width - 1, floorToInt((q.x() + gate - x0_m) / kCellM));
+    const int y_lo = std::max(0, floorToInt((q.y() - gate - y0_m) / kCellM));
+    const int y_hi = std::min(height - 1, floorToInt((q.y() + gate - y0_m) / kCellM));
     if (x_lo > x_hi || y_lo > y_hi) return nullptr;  // the gate misses the map's box
     // The answer is the point of least (d2, index) with d2 < gate^2: the first nearest point
     // of a row-major scan of the cells (points are stored in that order). The cell of q (when
@@ -156,17 +162,17 @@ struct ScanMatcher::LocalMap {
       }
     };
     const double fx = (q.x() - x0_m) / kCellM, fy = (q.y() - y0_m) / kCellM;
-    const int qx = static_cast<int>(std::floor(fx)), qy = static_cast<int>(std::floor(fy));
+    const int qx = floorToInt(fx), qy = floorToInt(fy);
     const bool q_inside = qx >= x_lo && qx <= x_hi && qy >= y_lo && qy <= y_hi;
     int wx_lo = x_lo, wx_hi = x_hi, wy_lo = y_lo, wy_hi = y_hi;
     if (q_inside) {
       scanCell(static_cast<std::size_t>(qy) * width + qx);
       if (found) {  // only the cells within the best distance (and a margin) are left
         const double r = std::sqrt(best_d2) * (1.0 + 1e-9) + 1e-6;
-        wx_lo = std::max(x_lo, static_cast<int>(std::floor((q.x() - r - x0_m) / kCellM)));
-        wx_hi = std::min(x_hi, static_cast<int>(std::floor((q.x() + r - x0_m) / kCellM)));
-        wy_lo = std::max(y_lo, static_cast<int>(std::floor((q.y() - r - y0_m) / kCellM)));
-        wy_hi = std::min(y_hi, static_cast<int>(std::floor((q.y() + r - y0_m) / kCellM)));
+        wx_lo = std::max(x_lo, floorToInt((q.x() - r - x0_m) / kCellM));
+        wx_hi = std::min(x_hi, floorToInt((q.x() + r - x0_m) / kCellM));
+        wy_lo = std::max(y_lo, floorToInt((q.y() - r - y0_m) / kCellM));
+        wy_hi = std::min(y_hi, floorToInt((q.y() + r - y0_m) / kCellM));
       }
     }
     for (int cy = wy_lo; cy <= wy_hi; ++cy) {
