@@ -7,6 +7,7 @@ find_package(Threads REQUIRED)
 add_executable(ctxsar_soak soak.cpp)
 target_link_libraries(ctxsar_soak PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 ctxsar_target_defaults(ctxsar_soak)
+target_include_directories(ctxsar_soak PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 set(CTXSAR_SOAK_WORLD ${PROJECT_SOURCE_DIR}/tests/data/worlds/small)
 add_custom_target(soak

@@ -10,6 +10,8 @@
 // good rules kept), one snapshot line per context cycle, every query answered in time order, and
 // resident memory bounded. Prints the figures; exit 0 when every check holds, 1 otherwise, 2 on
 // bad arguments or a child that cannot start.
+#include "support/sanitizers.hpp"
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -465,7 +467,12 @@ int main(int argc, char** argv) {
   }
   check(!rss.empty() && peak <= o.rss_limit_mb,
         "peak resident memory " + std::to_string(peak) + " MiB");
-  check(rss.size() < 8 || q4 <= 1.1 * q2 + 16.0,
+  // Under ASan or TSan the mission's memory grows with the sanitizer's own bookkeeping (ASan's
+  // quarantine holds up to 256 MB of freed blocks; TSan's shadow and history fill): growth
+  // means nothing there, and LeakSanitizer checks leaks instead. The figures are still reported.
+  constexpr bool kRssGrowthChecked =
+      !ctxsar::test::kAddressSanitizer && !ctxsar::test::kThreadSanitizer;
+  check(!kRssGrowthChecked || rss.size() < 8 || q4 <= 1.1 * q2 + 16.0,
         "resident memory grows: " + std::to_string(q2) + " MiB → " + std::to_string(q4) + " MiB");
 
   {
@@ -474,22 +481,26 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < rss.size(); ++i)
       f << 0.25 * static_cast<double>(i) << "," << rss[i] << "\n";
   }
-  json report = {
-      {"simulated_s", end_s},
-      {"wall_s", wall_s},
-      {"realtime", o.realtime},
-      {"rewrites", writes},
-      {"reloads_ok", reload_ok},
-      {"reloads_refused", reload_failed},
-      {"parameter_changes", change_lines},
-      {"cycles", snapshot_lines},
-      {"skipped_cycles", summary.value("skipped_cycles", 0u)},
-      {"query_connections", qs.connections},
-      {"queries_answered", qs.answered},
-      {"rss_mib", {{"peak", peak}, {"q2_peak", q2}, {"q4_peak", q4}, {"samples", rss.size()}}},
-      {"fate", summary.value("fate", "")},
-      {"out", out.string()},
-      {"failures", failures}};
+  json report = {{"simulated_s", end_s},
+                 {"wall_s", wall_s},
+                 {"realtime", o.realtime},
+                 {"rewrites", writes},
+                 {"reloads_ok", reload_ok},
+                 {"reloads_refused", reload_failed},
+                 {"parameter_changes", change_lines},
+                 {"cycles", snapshot_lines},
+                 {"skipped_cycles", summary.value("skipped_cycles", 0u)},
+                 {"query_connections", qs.connections},
+                 {"queries_answered", qs.answered},
+                 {"rss_mib",
+                  {{"peak", peak},
+                   {"q2_peak", q2},
+                   {"q4_peak", q4},
+                   {"samples", rss.size()},
+                   {"growth_checked", kRssGrowthChecked}}},
+                 {"fate", summary.value("fate", "")},
+                 {"out", out.string()},
+                 {"failures", failures}};
   std::cout << report.dump(2) << "\n";
   return failures.empty() ? 0 : 1;
 }

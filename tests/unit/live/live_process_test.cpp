@@ -6,6 +6,8 @@
 
 #include <ctxsar/sim/world_generator.hpp>
 
+#include "support/sanitizers.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -276,7 +278,12 @@ TEST_F(LiveProcessTest, TheReplQueriesTheLiveRobotAndEndsTheMissionCleanly) {
   // interrupted (a Ctrl-C that arrives before the query starts only prints a hint).
   // Ctrl-C makes the terminal discard input not read yet, so it is sent only once the query
   // runs: the query prints "loop42" first (the echo of the line shows "loop~w", never "loop42").
-  sendAll(pty, "X is 6*7, format(\"loop~w~n\", [X]), repeat, fail.\n");
+  // Under TSan a signal reaches its handler only when the thread next enters an intercepted
+  // call, which a pure Prolog loop inside (uninstrumented) libswipl never does: there the loop
+  // sleeps a little on each turn. Everywhere else it is the tightest loop there is.
+  const std::string loop =
+      ctxsar::test::kThreadSanitizer ? "repeat, sleep(0.01), fail" : "repeat, fail";
+  sendAll(pty, "X is 6*7, format(\"loop~w~n\", [X]), " + loop + ".\n");
   ASSERT_TRUE(r.expect(R"(loop42)")) << r.all();
   bool interrupted = false;
   for (int i = 0; i < 120 && !interrupted; ++i) {
