@@ -325,6 +325,14 @@ classify_term(Clause, Line, Vs, Ss, M, s(R, H, D0), s(R, [helper(Line, Head, Bod
 clause_parts((Head :- Body), Head, Body) :- !.
 clause_parts(Head, Head, true).
 
+helper_head_diags(Module:Head, Line, _, [d(Line, error, Msg)]) :- !,
+    %   A clause for another module would outlive the rule module that is dropped on reload,
+    %   with its body still running in that (freed) module: found by fuzz_rules as a crash in
+    %   libswipl a few loads later (docs/reliability.md). It would also let a rule file add
+    %   hooks to other modules.
+    (   callable(Head) -> functor(Head, Name, Arity) ; Name = Head, Arity = 0 ),
+    format(string(Msg), "a rule file defines its own predicates only: found a clause for ~q:~q/~d",
+           [Module, Name, Arity]).
 helper_head_diags(Head, Line, _, [d(Line, error, Msg)]) :-
     \+ callable(Head), !,
     format(string(Msg), "expected a clause head, found ~q", [Head]).
@@ -479,6 +487,7 @@ shadow_one(_, _, _, S, S).
 always_true(C) :- C == true.
 always_true((A, B)) :- always_true(A), always_true(B).
 
+assert_helper(_, helper(_, _:_, _)) :- !.      % refused (helper_head_diags/4), never asserted
 assert_helper(M, helper(_Line, Head, Body)) :-
     expand_body(Body, M, Body1),
     catch(assertz(M:(Head :- Body1)), _, true).

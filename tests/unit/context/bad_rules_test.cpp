@@ -119,6 +119,19 @@ TEST(BadRuleFiles, NothingTheRefusedFilesHoldHasRun) {
   good.expectUnchanged();  // and we are still here: halt/0 did not run either
 }
 
+TEST(BadRuleFiles, AClauseForAnotherModuleIsNeverAssertedThereAndReloadsStaySound) {
+  GoodState good;
+  // Loaded again and again in one process, as a reload does: the second load used to crash
+  // libswipl (a clause left in `other` whose body ran in the dropped rule module).
+  for (int i = 0; i < 3; ++i) EXPECT_FALSE(good.reasoner.load(kBad / "other_module.pl").ok);
+  const auto& prolog = PrologEnvironment::runtime();
+  EXPECT_TRUE(prolog.query(nullptr, "current_predicate(other:helper/1)").empty());
+  EXPECT_TRUE(
+      prolog.query(nullptr, "predicate_property(user:portray(_), number_of_clauses(N)), N > 0")
+          .empty());
+  good.expectUnchanged();
+}
+
 TEST(BadRuleFiles, AHugeFileIsRefusedBeforeReading) {
   const auto file = std::filesystem::path(::testing::TempDir()) / "ctxsar_huge_rules.pl";
   {
