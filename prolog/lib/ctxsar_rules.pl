@@ -484,8 +484,10 @@ shadow_one(Line, Cond, P = _, Seen0-D0, Seen-D) :-
     append(Seen0, [seen(P, Line, Cond)], Seen).
 shadow_one(_, _, _, S, S).
 
+%   Never binds: a variable condition (`if X then ...`, found by fuzz_rules) is not "always
+%   true", and unifying it with (A, B) recursed without end.
 always_true(C) :- C == true.
-always_true((A, B)) :- always_true(A), always_true(B).
+always_true(C) :- nonvar(C), C = (A, B), always_true(A), always_true(B).
 
 assert_helper(_, helper(_, _:_, _)) :- !.      % refused (helper_head_diags/4), never asserted
 assert_helper(M, helper(_Line, Head, Body)) :-
