@@ -2,7 +2,8 @@
 #   cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCTXSAR_FUZZ=ON
 #   cmake --build build-fuzz --target ctxsar_fuzzers
 #   build-fuzz/tests/fuzz/fuzz_snapshot -max_total_time=60 <scratch corpus> tests/fuzz/corpus/snapshot
-# scripts/dev test --fuzz SECONDS does this for every target. Seeds: tests/fuzz/corpus/<target>/.
+# scripts/dev test --fuzz SECONDS does this for every target. Seeds: tests/fuzz/corpus/<target>/; the
+# scenario target's are tests/scenarios/ and tests/data/scenarios/ (no copies).
 add_custom_target(ctxsar_fuzzers)
 function(ctxsar_fuzzer name)
   cmake_parse_arguments(ARG "" "" "LINKS" ${ARGN})
