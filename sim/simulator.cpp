@@ -386,6 +386,15 @@ struct Simulator::Impl {
     double tmx = std::fabs(dx) < 1e-12 ? kInf : (dx > 0 ? (ix + 1 - gx) : (gx - ix)) * tdx;
     double tmy = std::fabs(dy) < 1e-12 ? kInf : (dy > 0 ? (iy + 1 - gy) : (gy - iy)) * tdy;
     double t_in = 0.0;
+    const auto step = [&] {  // one DDA step into the next cell the ray enters
+      if (tmx < tmy) {
+        tmx += tdx;
+        ix += sx;
+      } else {
+        tmy += tdy;
+        iy += sy;
+      }
+    };
     while (true) {
       if (ix < 0 || iy < 0 || ix >= g.width || iy >= g.height) return {};
       const long idx = static_cast<long>(iy) * g.width + ix;
@@ -411,25 +420,13 @@ struct Simulator::Impl {
             if (t_next >= t_lim) break;
             moved = true;
             t_in = t_next;
-            if (tmx < tmy) {
-              tmx += tdx;
-              ix += sx;
-            } else {
-              tmy += tdy;
-              iy += sy;
-            }
+            step();
           }
           if (moved) continue;  // test the cell the skip ended in
         }
       }
       t_in = t_out;
-      if (tmx < tmy) {
-        tmx += tdx;
-        ix += sx;
-      } else {
-        tmy += tdy;
-        iy += sy;
-      }
+      step();
     }
   }
 

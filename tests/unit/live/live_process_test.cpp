@@ -4,9 +4,8 @@
 // mission running, the server binds loopback only, a broken edit of the rules is refused while
 // the mission runs. No timed assertion: every wait is for a condition, with a generous limit.
 
-#include <ctxsar/sim/world_generator.hpp>
-
 #include "support/sanitizers.hpp"
+#include "support/small_world.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -124,17 +123,9 @@ class LiveProcessTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     ::signal(SIGPIPE, SIG_IGN);
-    root_ = fs::temp_directory_path() / ("ctxsar_live_process_test_" + std::to_string(::getpid()));
-    fs::create_directories(root_);
-    sim::WorldGeneratorOptions o;
-    o.seed = 7;
-    o.size_m = 60.0;
-    sim::WorldGenerator::write(sim::WorldGenerator(o).generate(), root_ / "world");
+    root_ = test::makeSmallWorldFolder("live_process_test");
   }
-  static void TearDownTestSuite() {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
+  static void TearDownTestSuite() { test::removeTestFolder(root_); }
   void TearDown() override {
     if (pid_ > 0) {  // a failed test must not leave a robot running
       ::kill(pid_, SIGKILL);

@@ -8,7 +8,8 @@
 #include <ctxsar/mission/mission.hpp>
 #include <ctxsar/mission/mission_control.hpp>
 #include <ctxsar/mission/rule_watcher.hpp>
-#include <ctxsar/sim/world_generator.hpp>
+
+#include "support/small_world.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -37,17 +38,9 @@ class MissionLiveTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     runtime_ = new context::PrologRuntime();
-    root_ = fs::temp_directory_path() / ("ctxsar_mission_live_test_" + std::to_string(::getpid()));
-    fs::create_directories(root_);
-    sim::WorldGeneratorOptions o;
-    o.seed = 7;
-    o.size_m = 60.0;
-    sim::WorldGenerator::write(sim::WorldGenerator(o).generate(), root_ / "world");
+    root_ = test::makeSmallWorldFolder("mission_live_test");
   }
-  static void TearDownTestSuite() {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
+  static void TearDownTestSuite() { test::removeTestFolder(root_); }
 
   static mission::MissionOptions options(const std::string& out, const fs::path& rules,
                                          double duration_s) {

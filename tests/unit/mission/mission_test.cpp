@@ -5,7 +5,8 @@
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/mission/mission.hpp>
 #include <ctxsar/sim/world.hpp>
-#include <ctxsar/sim/world_generator.hpp>
+
+#include "support/small_world.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -30,19 +31,12 @@ class MissionTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     runtime_ = new context::PrologRuntime();
-    root_ = fs::temp_directory_path() / ("ctxsar_mission_test_" + std::to_string(::getpid()));
-    fs::create_directories(root_);
-    sim::WorldGeneratorOptions o;
-    o.seed = 7;
-    o.size_m = 60.0;
+    auto o = test::smallWorldOptions();
     o.min_victims = 6;
     o.max_victims = 8;
-    sim::WorldGenerator::write(sim::WorldGenerator(o).generate(), root_ / "world");
+    root_ = test::makeSmallWorldFolder("mission_test", o);
   }
-  static void TearDownTestSuite() {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
+  static void TearDownTestSuite() { test::removeTestFolder(root_); }
 
   static mission::MissionOptions options(const std::string& out, const fs::path& rules = kContext,
                                          std::uint64_t seed = 3, double duration_s = 90.0) {
