@@ -13,9 +13,17 @@
 namespace ctxsar::fuzz {
 
 /// A folder unique to this process under the system's temp folder, created on first use and
-/// filled with copies of the listed fixture files (relative to tests/data).
+/// filled with copies of the listed fixture files (relative to tests/data); removed when the
+/// fuzzer exits normally (a crash leaves it, beside the crash's input).
 inline const std::filesystem::path& scratchDir() {
-  static const std::filesystem::path dir = [] {
+  struct Folder {
+    std::filesystem::path path;
+    ~Folder() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Folder dir{[] {
     auto d = std::filesystem::temp_directory_path() / ("ctxsar_fuzz_" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     const std::filesystem::path data = CTXSAR_TEST_DATA_DIR;
@@ -27,8 +35,8 @@ inline const std::filesystem::path& scratchDir() {
       std::filesystem::copy_file(data / f, d / std::filesystem::path(f).filename(),
                                  std::filesystem::copy_options::overwrite_existing);
     return d;
-  }();
-  return dir;
+  }()};
+  return dir.path;
 }
 
 /// Writes the input to scratchDir()/name and returns the path.
