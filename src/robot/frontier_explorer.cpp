@@ -164,29 +164,47 @@ bool FrontierExplorer::isBlacklisted(const Frontier& f) const {
   return false;
 }
 
-void FrontierExplorer::assignIds(std::vector<Frontier>& fresh) {
+void FrontierExplorer::assignIds(std::vector<Frontier>& fresh, int w, int h) {
   const std::vector<Frontier>& old = result_.frontiers;
   std::vector<FrontierId> assigned(fresh.size(), 0);
   std::vector<bool> old_taken(old.size(), false);
 
-  // 1. Shared cells: a frontier the robot has not looked at keeps most of its cells.
-  std::vector<std::tuple<int, int, std::uint32_t>> cell_owner;  // (ix, iy, old index)
-  for (std::size_t k = 0; k < old.size(); ++k)
-    for (const world::Cell& c : old[k].cells)
-      cell_owner.emplace_back(c.ix, c.iy, static_cast<std::uint32_t>(k));
-  std::sort(cell_owner.begin(), cell_owner.end());
-  std::vector<std::tuple<std::size_t, std::size_t, std::size_t>>
-      votes;  // (-count via sort, fresh, old)
-  for (std::size_t i = 0; i < fresh.size(); ++i) {
-    std::vector<std::size_t> count(old.size(), 0);
-    for (const world::Cell& c : fresh[i].cells) {
-      const auto it =
-          std::lower_bound(cell_owner.begin(), cell_owner.end(), std::make_tuple(c.ix, c.iy, 0u));
-      if (it != cell_owner.end() && std::get<0>(*it) == c.ix && std::get<1>(*it) == c.iy)
-        ++count[std::get<2>(*it)];
-    }
+  // 1. Shared cells: a frontier the robot has not looked at keeps most of its cells. Each old
+  // frontier's cells are stamped with its index + 1 in a grid-sized array (clusters are
+  // disjoint: a cell has one owner at most), the fresh cells read it, and the stamps are wiped
+  // again, so the array is all zeros between calls. An old cell off this grid (its geometry
+  // changed) can share no fresh cell.
+  owner_.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
+  const auto slot = [&](const world::Cell& c) -> std::uint32_t* {
+    if (c.ix < 0 || c.iy < 0 || c.ix >= w || c.iy >= h) return nullptr;
+    return &owner_[static_cast<std::size_t>(c.iy) * static_cast<std::size_t>(w) +
+                   static_cast<std::size_t>(c.ix)];
+  };
+  const auto stamp = [&](bool on) {
     for (std::size_t k = 0; k < old.size(); ++k)
-      if (count[k] > 0) votes.emplace_back(count[k], i, k);
+      for (const world::Cell& c : old[k].cells)
+        if (std::uint32_t* o = slot(c)) *o = on ? static_cast<std::uint32_t>(k + 1) : 0;
+  };
+  struct Wipe {
+    const decltype(stamp)& f;
+    ~Wipe() { f(false); }
+  };
+  stamp(true);
+  const Wipe wipe{stamp};
+  std::vector<std::tuple<std::size_t, std::size_t, std::size_t>>
+      votes;  // (shared cells, fresh, old)
+  std::vector<std::uint32_t> hits;
+  for (std::size_t i = 0; i < fresh.size(); ++i) {
+    hits.clear();
+    for (const world::Cell& c : fresh[i].cells)
+      if (const std::uint32_t* o = slot(c); o && *o != 0) hits.push_back(*o - 1);
+    std::sort(hits.begin(), hits.end());
+    for (std::size_t a = 0; a < hits.size();) {
+      std::size_t b = a;
+      while (b < hits.size() && hits[b] == hits[a]) ++b;
+      votes.emplace_back(b - a, i, hits[a]);
+      a = b;
+    }
   }
   std::sort(votes.begin(), votes.end(), [](const auto& a, const auto& b) {
     if (std::get<0>(a) != std::get<0>(b)) return std::get<0>(a) > std::get<0>(b);
@@ -425,7 +443,7 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
     fresh.push_back(std::move(f));
   }
 
-  assignIds(fresh);
+  assignIds(fresh, w, h);
   std::sort(fresh.begin(), fresh.end(),
             [](const Frontier& a, const Frontier& b) { return a.id < b.id; });
 

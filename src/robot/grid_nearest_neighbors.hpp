@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -23,6 +22,10 @@ namespace ctxsar::robot {
 /// as a linear scan under Euclidean distance on the points that `configure`'s function returns,
 /// ties broken by insertion order (so a run never depends on addresses). Until configure() is
 /// called (or while it holds few points) every query is a linear scan.
+///
+/// The buckets are a dense array over the points' cells, grown as points arrive (a tree's
+/// points lie in its planning box, so it stays small); a spread that would need more than
+/// kMaxCells buckets makes every query a linear scan, which gives the same answers.
 ///
 /// T is an element handle (OMPL passes Motion*); the structure stores copies of the handles,
 /// owns nothing they point to. Not thread-safe.
@@ -45,6 +48,8 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
   void clear() override {
     items_.clear();
     cells_.clear();
+    gx0_ = gy0_ = gnx_ = gny_ = 0;
+    too_spread_ = false;
     live_ = 0;
     have_bounds_ = false;
   }
@@ -57,7 +62,7 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
     ++live_;
     if (!point_) return;
     const auto [cx, cy] = cellOf(item.p);
-    cells_[key(cx, cy)].push_back(index);
+    if (!too_spread_ && cover(cx, cy)) bucket(cx, cy).push_back(index);
     if (!have_bounds_) {
       min_cx_ = max_cx_ = cx;
       min_cy_ = max_cy_ = cy;
@@ -76,10 +81,10 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
       if (item.removed || !(item.data == data)) continue;
       item.removed = true;
       --live_;
-      if (point_) {
+      if (point_ && !too_spread_) {
         const auto [cx, cy] = cellOf(item.p);
-        auto& bucket = cells_[key(cx, cy)];
-        bucket.erase(std::find(bucket.begin(), bucket.end(), static_cast<std::uint32_t>(i)));
+        auto& b = bucket(cx, cy);
+        b.erase(std::find(b.begin(), b.end(), static_cast<std::uint32_t>(i)));
       }
       return true;
     }
@@ -97,7 +102,7 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
     nbh.clear();
     if (k == 0 || live_ == 0) return;
     heap_.clear();
-    if (!point_ || live_ <= kLinearBelow) {
+    if (!point_ || live_ <= kLinearBelow || too_spread_) {
       linearK(data, k);
     } else {
       const Point q = point_(data);
@@ -129,7 +134,7 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
     auto take = [&](std::uint32_t index, double d2) {
       if (d2 <= radius * radius) found.push_back({{d2, index}, index});
     };
-    if (!point_ || live_ <= kLinearBelow) {
+    if (!point_ || live_ <= kLinearBelow || too_spread_) {
       const Point q = point_ ? point_(data) : Point{0.0, 0.0};
       for (std::uint32_t i = 0; i < items_.size(); ++i)
         if (!items_[i].removed) take(i, distance2(data, q, i));
@@ -166,13 +171,51 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
   /// ((squared distance, insertion index), insertion index): ordered by distance, then age.
   using Entry = std::pair<std::pair<double, std::uint32_t>, std::uint32_t>;
   static constexpr std::size_t kLinearBelow = 48;
+  static constexpr std::int64_t kMaxCells = std::int64_t{1} << 22;
 
   std::pair<int, int> cellOf(const Point& p) const {
     return {static_cast<int>(std::floor(p[0] * inv_cell_)),
             static_cast<int>(std::floor(p[1] * inv_cell_))};
   }
-  static std::int64_t key(int cx, int cy) {
-    return (static_cast<std::int64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy);
+  std::vector<std::uint32_t>& bucket(int cx, int cy) {
+    return cells_[static_cast<std::size_t>(cy - gy0_) * static_cast<std::size_t>(gnx_) +
+                  static_cast<std::size_t>(cx - gx0_)];
+  }
+  /// Grows the bucket array to hold cell (cx, cy), at least doubling a side that grows; false
+  /// (and every query linear from now on) when that would pass kMaxCells.
+  bool cover(int cx, int cy) {
+    if (gnx_ > 0 && cx >= gx0_ && cx < gx0_ + gnx_ && cy >= gy0_ && cy < gy0_ + gny_) return true;
+    std::int64_t x0 = cx, x1 = std::int64_t{cx} + 1, y0 = cy, y1 = std::int64_t{cy} + 1;
+    if (gnx_ > 0) {
+      const std::int64_t ox1 = std::int64_t{gx0_} + gnx_, oy1 = std::int64_t{gy0_} + gny_;
+      if (cx < gx0_) x0 = std::min<std::int64_t>(cx, std::int64_t{gx0_} - gnx_);
+      else x0 = gx0_;
+      if (cx >= ox1) x1 = std::max<std::int64_t>(std::int64_t{cx} + 1, ox1 + gnx_);
+      else x1 = ox1;
+      if (cy < gy0_) y0 = std::min<std::int64_t>(cy, std::int64_t{gy0_} - gny_);
+      else y0 = gy0_;
+      if (cy >= oy1) y1 = std::max<std::int64_t>(std::int64_t{cy} + 1, oy1 + gny_);
+      else y1 = oy1;
+    } else {
+      x0 -= 8, x1 += 8, y0 -= 8, y1 += 8;
+    }
+    if ((x1 - x0) * (y1 - y0) > kMaxCells || x0 < std::numeric_limits<int>::min() ||
+        x1 > std::numeric_limits<int>::max() || y0 < std::numeric_limits<int>::min() ||
+        y1 > std::numeric_limits<int>::max()) {
+      too_spread_ = true;
+      cells_.clear();
+      return false;
+    }
+    std::vector<std::vector<std::uint32_t>> grown(static_cast<std::size_t>((x1 - x0) * (y1 - y0)));
+    const int nx = static_cast<int>(x1 - x0);
+    for (int y = 0; y < gny_; ++y)
+      for (int x = 0; x < gnx_; ++x)
+        grown[static_cast<std::size_t>(gy0_ + y - y0) * nx + static_cast<std::size_t>(gx0_ + x - x0)] =
+            std::move(cells_[static_cast<std::size_t>(y) * gnx_ + x]);
+    cells_ = std::move(grown);
+    gx0_ = static_cast<int>(x0), gy0_ = static_cast<int>(y0);
+    gnx_ = nx, gny_ = static_cast<int>(y1 - y0);
+    return true;
   }
   /// Distance from q to the nearest side of its own cell (m).
   double edgeDistance(const Point& q, int cx, int cy) const {
@@ -189,10 +232,10 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
   template <typename F>
   void forRing(int cx, int cy, int j, F&& f) const {
     auto visit = [&](int x, int y) {
-      if (x < min_cx_ || x > max_cx_ || y < min_cy_ || y > max_cy_) return;
-      const auto it = cells_.find(key(x, y));
-      if (it == cells_.end()) return;
-      for (const std::uint32_t index : it->second) f(index);
+      if (x < min_cx_ || x > max_cx_ || y < min_cy_ || y > max_cy_) return;  // inside cells_
+      const auto& b = cells_[static_cast<std::size_t>(y - gy0_) * static_cast<std::size_t>(gnx_) +
+                             static_cast<std::size_t>(x - gx0_)];
+      for (const std::uint32_t index : b) f(index);
     };
     if (j == 0) {
       visit(cx, cy);
@@ -238,7 +281,9 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
   double cell_m_ = 1.0, inv_cell_ = 1.0;
   PointFunction point_;
   std::vector<Item> items_;  // in insertion order; removed ones stay, flagged
-  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells_;
+  std::vector<std::vector<std::uint32_t>> cells_;  // row-major over [gx0_, +gnx_) x [gy0_, +gny_)
+  int gx0_ = 0, gy0_ = 0, gnx_ = 0, gny_ = 0;
+  bool too_spread_ = false;  // the points' cells would need more than kMaxCells buckets
   std::size_t live_ = 0;
   bool have_bounds_ = false;
   int min_cx_ = 0, max_cx_ = 0, min_cy_ = 0, max_cy_ = 0;

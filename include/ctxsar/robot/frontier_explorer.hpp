@@ -156,7 +156,7 @@ class FrontierExplorer {
     double x_m, y_m, radius_m;
   };
   bool isBlacklisted(const Frontier& f) const;
-  void assignIds(std::vector<Frontier>& fresh);
+  void assignIds(std::vector<Frontier>& fresh, int w, int h);  // w x h: the grid
 
   FrontierExplorerOptions options_;
   FrontierTerms terms_;
@@ -172,6 +172,7 @@ class FrontierExplorer {
   std::vector<std::uint32_t> dist_;
   std::array<std::vector<std::uint32_t>, 15> buckets_;
   std::vector<std::uint32_t> frontier_cells_, stack_, members_;
+  std::vector<std::uint32_t> owner_;  // assignIds: grid-sized, zero between calls
 };
 
 }  // namespace ctxsar::robot

@@ -102,6 +102,47 @@ TEST(GridNearestNeighbors, RadiusQueriesAndRemovalMatchALinearScan) {
   }
 }
 
+TEST(GridNearestNeighbors, PointsTooSpreadForTheBucketArrayStillGetExactAnswers) {
+  // 1 cm buckets over points 2 km apart would need 4e10 buckets: past the dense array's limit,
+  // every query is a linear scan, with the same answers (and the points before the switch kept).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> near(0.0, 1.0), far(-1000.0, 1000.0);
+  std::vector<P> pts;
+  for (int i = 0; i < 300; ++i) pts.push_back({near(rng), near(rng)});
+  for (int i = 0; i < 300; ++i) pts.push_back({far(rng), far(rng)});
+  std::vector<bool> removed(pts.size(), false);
+  NN nn = makeNN(0.01);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    nn.add(&pts[i]);
+    if (i == 299) {  // still dense here: check once before the far points arrive
+      std::vector<P> prefix(pts.begin(), pts.begin() + 300);
+      std::vector<bool> none(300, false);
+      std::vector<const P*> got;
+      const P q{0.5, 0.5};
+      nn.nearestK(&q, 10, got);
+      const auto want = bruteK(prefix, none, q, 10);
+      ASSERT_EQ(got.size(), want.size());
+      for (std::size_t j = 0; j < want.size(); ++j) EXPECT_EQ(got[j] - pts.data(), want[j] - prefix.data());
+    }
+  }
+  for (std::size_t i = 0; i < pts.size(); i += 4) {
+    EXPECT_TRUE(nn.remove(&pts[i]));
+    removed[i] = true;
+  }
+  std::vector<const P*> got;
+  for (int t = 0; t < 40; ++t) {
+    const P q{t % 2 ? far(rng) : near(rng), t % 2 ? far(rng) : near(rng)};
+    nn.nearestK(&q, 25, got);
+    EXPECT_EQ(got, bruteK(pts, removed, q, 25));
+    nn.nearestR(&q, 0.3, got);
+    std::vector<const P*> want;
+    for (auto* p : bruteK(pts, removed, q, pts.size()))
+      if (std::hypot(p->x - q.x, p->y - q.y) <= 0.3) want.push_back(p);
+    EXPECT_EQ(got, want);
+  }
+  EXPECT_EQ(nn.size(), pts.size() - 150);
+}
+
 TEST(GridNearestNeighbors, UnconfiguredFallsBackToTheDistanceFunction) {
   std::vector<P> pts{{0, 0}, {5, 0}, {1, 1}, {-2, 0}};
   NN nn;
