@@ -29,6 +29,7 @@ constexpr std::uint8_t kOccupiedC = 4;    // > 50
 constexpr std::uint8_t kTightC = 8;       // within min_clearance_m of an occupied cell
 constexpr std::uint8_t kFrontierC = 32;   // a frontier cell of this cycle
 constexpr std::uint8_t kClusteredC = 64;  // already in a cluster
+constexpr std::uint8_t kSettledC = 128;   // the wave has settled its distance
 static_assert(kOccupiedC << 1 == kTightC);
 
 std::uint8_t classOf(std::int8_t v) { return v < 0 ? kUnknownC : (v <= 50 ? kFreeC : kOccupiedC); }
@@ -333,7 +334,10 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
       for (std::size_t b = 0; b < bucket.size(); ++b) {
         const std::uint32_t u = bucket[b];
         --pending;
-        if (dist[u] != d) continue;  // stale entry
+        // Stale: settled from an earlier entry (entries of a cell have strictly decreasing
+        // distances, so this one is not dist[u]).
+        if (c[u] & kSettledC) continue;
+        c[u] |= kSettledC;
         ++out.cells_visited;
         // Every window cell the wave settles has its 8 neighbours in the window: the start
         // is inside the box, and the wave enters only free cells, which are inside the box.
@@ -342,7 +346,11 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
           c[u] |= kFrontierC;
           frontier_cells.push_back(u);
         }
-        auto relax = [&](std::uint32_t nb, std::uint32_t cost) __attribute__((always_inline)) {
+        // A settled neighbour has dist <= d, so relaxing it would do nothing: it is skipped on
+        // its class byte, without reading its distance.
+        auto relax = [&](std::uint8_t k, std::uint32_t nb, std::uint32_t cost)
+            __attribute__((always_inline)) {
+          if (k & kSettledC) return;
           const std::uint32_t nd = d + cost;
           if (nd >= dist[nb]) return;
           dist[nb] = nd;
@@ -353,16 +361,20 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
           return (k & (kFreeC | blocking)) == kFreeC;
         };
         const bool fl = pass(cl), fr = pass(cr), fd = pass(cd), fu = pass(cu);
-        if (fl) relax(u - 1, kStraight);
-        if (fr) relax(u + 1, kStraight);
-        if (fd) relax(u - uw, kStraight);
-        if (fu) relax(u + uw, kStraight);
+        if (fl) relax(cl, u - 1, kStraight);
+        if (fr) relax(cr, u + 1, kStraight);
+        if (fd) relax(cd, u - uw, kStraight);
+        if (fu) relax(cu, u + uw, kStraight);
         // Diagonals only between two free orthogonal cells: a Bresenham-drawn diagonal wall
         // is 8-connected, and cutting its corners would leak the wavefront through it.
-        if (fl && fd && pass(c[u - uw - 1])) relax(u - uw - 1, kDiagonal);
-        if (fr && fd && pass(c[u - uw + 1])) relax(u - uw + 1, kDiagonal);
-        if (fl && fu && pass(c[u + uw - 1])) relax(u + uw - 1, kDiagonal);
-        if (fr && fu && pass(c[u + uw + 1])) relax(u + uw + 1, kDiagonal);
+        const auto diagonal = [&](std::uint32_t nb) __attribute__((always_inline)) {
+          const std::uint8_t k = c[nb];
+          if (pass(k)) relax(k, nb, kDiagonal);
+        };
+        if (fl && fd) diagonal(u - uw - 1);
+        if (fr && fd) diagonal(u - uw + 1);
+        if (fl && fu) diagonal(u + uw - 1);
+        if (fr && fu) diagonal(u + uw + 1);
       }
       bucket.clear();
     }
