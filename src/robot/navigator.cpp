@@ -235,6 +235,9 @@ bool Navigator::pathBlocked(const Pose2D& pose, const world::OccupancyGrid& map,
   // cell's centre, so the check uses one cell less to never reject a path it just produced.
   const double radius = std::max(0.0, setup.robot_radius_m - res);
   const bool use_stall_memory = path_planner_ == MotionPlanner::Fine;
+  // Distances compared squared (glibc's hypot was most of this check's cost).
+  const double radius2 = radius * radius;
+  const double stand2 = setup.robot_radius_m * setup.robot_radius_m;
   auto footprint_hits = [&](double px, double py) {
     const int ix0 = static_cast<int>(std::floor((px - radius - g.origin_x_m) / res));
     const int ix1 = static_cast<int>(std::floor((px + radius - g.origin_x_m) / res));
@@ -243,7 +246,7 @@ bool Navigator::pathBlocked(const Pose2D& pose, const world::OccupancyGrid& map,
     for (int iy = std::max(0, iy0); iy <= std::min(g.height - 1, iy1); ++iy)
       for (int ix = std::max(0, ix0); ix <= std::min(g.width - 1, ix1); ++ix) {
         const double cx = g.origin_x_m + (ix + 0.5) * res, cy = g.origin_y_m + (iy + 0.5) * res;
-        if (std::hypot(cx - px, cy - py) > radius) continue;
+        if ((cx - px) * (cx - px) + (cy - py) * (cy - py) > radius2) continue;
         const int v = map.data[static_cast<std::size_t>(iy) * g.width + ix];
         if (v < 0 ? !setup.cells.unknown_is_free : v >= setup.cells.occupied_threshold) return true;
         if (is_critical && is_critical(cx, cy)) return true;
@@ -258,7 +261,7 @@ bool Navigator::pathBlocked(const Pose2D& pose, const world::OccupancyGrid& map,
     for (int k = 1; k <= n; ++k) {
       const double t = static_cast<double>(k) / n;
       const double px = a.x_m + t * (b.x_m - a.x_m), py = a.y_m + t * (b.y_m - a.y_m);
-      if (std::hypot(px - pose.x_m, py - pose.y_m) < setup.robot_radius_m)
+      if ((px - pose.x_m) * (px - pose.x_m) + (py - pose.y_m) * (py - pose.y_m) < stand2)
         continue;  // where it stands
       if (footprint_hits(px, py)) return true;
     }
