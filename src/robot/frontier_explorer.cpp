@@ -19,7 +19,6 @@ constexpr std::uint32_t kStraight = 10;
 constexpr std::uint32_t kDiagonal = 14;
 constexpr std::uint32_t kBuckets = kDiagonal + 1;
 static_assert(kBuckets == 15, "FrontierExplorer::buckets_ holds 15 buckets");
-constexpr std::uint32_t kInf = std::numeric_limits<std::uint32_t>::max();
 
 // A window cell's class and marks (FrontierExplorer::cls_), one byte per cell.
 constexpr std::uint8_t kOutside = 0;      // beyond the grid's border
@@ -27,6 +26,7 @@ constexpr std::uint8_t kFreeC = 1;        // 0..50
 constexpr std::uint8_t kUnknownC = 2;     // < 0
 constexpr std::uint8_t kOccupiedC = 4;    // > 50
 constexpr std::uint8_t kTightC = 8;       // within min_clearance_m of an occupied cell
+constexpr std::uint8_t kReachedC = 16;    // the wave has given it a distance (dist_ is valid)
 constexpr std::uint8_t kFrontierC = 32;   // a frontier cell of this cycle
 constexpr std::uint8_t kClusteredC = 64;  // already in a cluster
 constexpr std::uint8_t kSettledC = 128;   // the wave has settled its distance
@@ -315,7 +315,7 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
         }
       }
     }
-    dist_.assign(ln, kInf);
+    dist_.resize(ln);  // read only where kReachedC is set: no fill
     std::uint32_t* dist = dist_.data();
 
     // Tight cells stay passable while the wave is within this of the start (tenths of a cell).
@@ -324,6 +324,7 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
     const auto uw = static_cast<std::uint32_t>(lw);
     for (auto& b : buckets_) b.clear();
     dist[start] = 0;
+    c[start] |= kReachedC;
     buckets_[0].push_back(start);
     std::size_t pending = 1;
     for (std::uint32_t d = 0; pending > 0; ++d) {
@@ -352,8 +353,9 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
             __attribute__((always_inline)) {
           if (k & kSettledC) return;
           const std::uint32_t nd = d + cost;
-          if (nd >= dist[nb]) return;
+          if ((k & kReachedC) && nd >= dist[nb]) return;
           dist[nb] = nd;
+          c[nb] |= kReachedC;
           buckets_[nd % kBuckets].push_back(nb);
           ++pending;
         };
