@@ -19,6 +19,7 @@ constexpr std::uint32_t kStraight = 10;
 constexpr std::uint32_t kDiagonal = 14;
 constexpr std::uint32_t kBuckets = kDiagonal + 1;
 static_assert(kBuckets == 15, "FrontierExplorer::buckets_ holds 15 buckets");
+constexpr std::uint32_t kInf = std::numeric_limits<std::uint32_t>::max();
 
 // A window cell's class and marks (FrontierExplorer::cls_), one byte per cell.
 constexpr std::uint8_t kOutside = 0;      // beyond the grid's border
@@ -26,10 +27,8 @@ constexpr std::uint8_t kFreeC = 1;        // 0..50
 constexpr std::uint8_t kUnknownC = 2;     // < 0
 constexpr std::uint8_t kOccupiedC = 4;    // > 50
 constexpr std::uint8_t kTightC = 8;       // within min_clearance_m of an occupied cell
-constexpr std::uint8_t kReachedC = 16;    // the wave has given it a distance (dist_ is valid)
 constexpr std::uint8_t kFrontierC = 32;   // a frontier cell of this cycle
 constexpr std::uint8_t kClusteredC = 64;  // already in a cluster
-constexpr std::uint8_t kSettledC = 128;   // the wave has settled its distance
 static_assert(kOccupiedC << 1 == kTightC);
 
 std::uint8_t classOf(std::int8_t v) { return v < 0 ? kUnknownC : (v <= 50 ? kFreeC : kOccupiedC); }
@@ -315,7 +314,7 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
         }
       }
     }
-    dist_.resize(ln);  // read only where kReachedC is set: no fill
+    dist_.assign(ln, kInf);
     std::uint32_t* dist = dist_.data();
 
     // Tight cells stay passable while the wave is within this of the start (tenths of a cell).
@@ -324,7 +323,6 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
     const auto uw = static_cast<std::uint32_t>(lw);
     for (auto& b : buckets_) b.clear();
     dist[start] = 0;
-    c[start] |= kReachedC;
     buckets_[0].push_back(start);
     std::size_t pending = 1;
     for (std::uint32_t d = 0; pending > 0; ++d) {
@@ -335,10 +333,7 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
       for (std::size_t b = 0; b < bucket.size(); ++b) {
         const std::uint32_t u = bucket[b];
         --pending;
-        // Stale: settled from an earlier entry (entries of a cell have strictly decreasing
-        // distances, so this one is not dist[u]).
-        if (c[u] & kSettledC) continue;
-        c[u] |= kSettledC;
+        if (dist[u] != d) continue;  // stale entry
         ++out.cells_visited;
         // Every window cell the wave settles has its 8 neighbours in the window: the start
         // is inside the box, and the wave enters only free cells, which are inside the box.
@@ -347,15 +342,10 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
           c[u] |= kFrontierC;
           frontier_cells.push_back(u);
         }
-        // A settled neighbour has dist <= d, so relaxing it would do nothing: it is skipped on
-        // its class byte, without reading its distance.
-        auto relax = [&](std::uint8_t k, std::uint32_t nb, std::uint32_t cost)
-            __attribute__((always_inline)) {
-          if (k & kSettledC) return;
+        auto relax = [&](std::uint32_t nb, std::uint32_t cost) __attribute__((always_inline)) {
           const std::uint32_t nd = d + cost;
-          if ((k & kReachedC) && nd >= dist[nb]) return;
+          if (nd >= dist[nb]) return;
           dist[nb] = nd;
-          c[nb] |= kReachedC;
           buckets_[nd % kBuckets].push_back(nb);
           ++pending;
         };
@@ -363,20 +353,16 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
           return (k & (kFreeC | blocking)) == kFreeC;
         };
         const bool fl = pass(cl), fr = pass(cr), fd = pass(cd), fu = pass(cu);
-        if (fl) relax(cl, u - 1, kStraight);
-        if (fr) relax(cr, u + 1, kStraight);
-        if (fd) relax(cd, u - uw, kStraight);
-        if (fu) relax(cu, u + uw, kStraight);
+        if (fl) relax(u - 1, kStraight);
+        if (fr) relax(u + 1, kStraight);
+        if (fd) relax(u - uw, kStraight);
+        if (fu) relax(u + uw, kStraight);
         // Diagonals only between two free orthogonal cells: a Bresenham-drawn diagonal wall
         // is 8-connected, and cutting its corners would leak the wavefront through it.
-        const auto diagonal = [&](std::uint32_t nb) __attribute__((always_inline)) {
-          const std::uint8_t k = c[nb];
-          if (pass(k)) relax(k, nb, kDiagonal);
-        };
-        if (fl && fd) diagonal(u - uw - 1);
-        if (fr && fd) diagonal(u - uw + 1);
-        if (fl && fu) diagonal(u + uw - 1);
-        if (fr && fu) diagonal(u + uw + 1);
+        if (fl && fd && pass(c[u - uw - 1])) relax(u - uw - 1, kDiagonal);
+        if (fr && fd && pass(c[u - uw + 1])) relax(u - uw + 1, kDiagonal);
+        if (fl && fu && pass(c[u + uw - 1])) relax(u + uw - 1, kDiagonal);
+        if (fr && fu && pass(c[u + uw + 1])) relax(u + uw + 1, kDiagonal);
       }
       bucket.clear();
     }
