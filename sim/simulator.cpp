@@ -386,7 +386,8 @@ struct Simulator::Impl {
     double tmx = std::fabs(dx) < 1e-12 ? kInf : (dx > 0 ? (ix + 1 - gx) : (gx - ix)) * tdx;
     double tmy = std::fabs(dy) < 1e-12 ? kInf : (dy > 0 ? (iy + 1 - gy) : (gy - iy)) * tdy;
     double t_in = 0.0;
-    const auto step = [&] {  // one DDA step into the next cell the ray enters
+    // One DDA step into the next cell the ray enters (forced inline: called on every cell).
+    const auto step = [&]() __attribute__((always_inline)) {
       if (tmx < tmy) {
         tmx += tdx;
         ix += sx;
