@@ -171,7 +171,8 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
   /// ((squared distance, insertion index), insertion index): ordered by distance, then age.
   using Entry = std::pair<std::pair<double, std::uint32_t>, std::uint32_t>;
   static constexpr std::size_t kLinearBelow = 48;
-  static constexpr std::int64_t kMaxCells = std::int64_t{1} << 22;
+  // 2^20 buckets are 24 MB of empty vectors: a 300 m square at 0.3 m buckets.
+  static constexpr std::int64_t kMaxCells = std::int64_t{1} << 20;
 
   std::pair<int, int> cellOf(const Point& p) const {
     return {static_cast<int>(std::floor(p[0] * inv_cell_)),
