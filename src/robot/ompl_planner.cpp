@@ -91,9 +91,16 @@ struct Requirement {
   double at(double x, double y) const {
     return std::min(inflated_m, std::max(footprint_m, relaxed(x, y)));
   }
-  /// A lower bound of at() within `slack_m` of (x, y): the relaxation is 1-Lipschitz.
+  /// The least at() within `slack_m` of (x, y): each point's relaxed term is least where the
+  /// disc comes nearest to that point, and never below that point's own clearance. (The bound
+  /// relaxed(x, y) - slack_m was looser: beside a start of clearance 0.62 m it let cells of
+  /// 0.48 m pass for a 0.55 m requirement, and a robot in a pocket behind such cells spent the
+  /// coarse planner's whole budget on every frontier; docs/performance.md.)
   double lowerBound(double x, double y, double slack_m) const {
-    return std::min(inflated_m, std::max(footprint_m, relaxed(x, y) - slack_m));
+    const double near_start = std::max(0.0, std::hypot(x - sx, y - sy) - slack_m - release_m);
+    const double near_goal = std::max(0.0, std::hypot(x - gx, y - gy) - slack_m - release_m);
+    const double least = std::min(start_clearance_m + near_start, goal_clearance_m + near_goal);
+    return std::min(inflated_m, std::max(footprint_m, least));
   }
 };
 

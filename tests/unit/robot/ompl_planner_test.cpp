@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <ctxsar/core/error.hpp>
+#include <ctxsar/robot/clearance_field.hpp>
 #include <ctxsar/robot/ompl_planner.hpp>
 
 #include "planner_test_grids.hpp"
@@ -88,6 +91,43 @@ TEST(OmplPlanner, GapNarrowerThanTheCoarseInflationIsPassableOnlyForTheFineSetup
   const auto rf = fine.plan(g, q);
   expectSoundPath(g, rf, q, 0.25);
   EXPECT_GE(rf.min_clearance_m, 0.25 + 0.05 - 1e-9);
+}
+
+TEST(OmplPlanner, APocketWhoseOnlyWayOutIsTooNarrowCostsNoSearch) {
+  // The mission's 0.2 m grid. The robot stands in a closed 1.4 m room whose one way out, a
+  // mouth 0.8 m to its right, has 0.5 m of clearance: less than the 0.55 m the coarse setup
+  // needs away from the start and the goal. The start's clearance (0.62 m, set by a pillar in
+  // the room's far corner) is above the requirement, so no point near it may need less than
+  // 0.55 m. A looser bound of the requirement near the start (its value less half a cell
+  // diagonal: 0.48 m) let the mouth's cells pass, and the coarse setup then spent its whole
+  // budget searching (in a mission: a robot in such a pocket did so for every frontier).
+  auto g = makeGrid(12.0, 8.0, 0.2);
+  addBorder(g);
+  // Cells by their centres, inclusive.
+  auto cells = [&g](double x0, double y0, double x1, double y1,
+                    std::int8_t value = world::OccupancyGrid::kOccupied) {
+    fillRect(g, x0 - 0.01, y0 - 0.01, x1 + 0.01, y1 + 0.01, value);
+  };
+  cells(2.3, 3.3, 2.3, 4.9);  // left wall
+  cells(2.3, 3.3, 3.9, 3.3);  // bottom wall
+  cells(2.3, 4.9, 3.9, 4.9);  // top wall
+  cells(3.9, 3.3, 3.9, 3.5);  // right wall, below the mouth
+  cells(3.9, 4.7, 3.9, 4.9);  // right wall, above it
+  cells(2.5, 4.5, 2.5, 4.5);  // the pillar
+  const ClearanceField field(g, OmplPlannerOptions::coarse().cells);
+  const auto q = request(3.1, 4.1, 9.0, 4.1);
+  const double cs = field.clearanceAt(q.start.x_m, q.start.y_m);
+  ASSERT_NEAR(cs, 0.2 * std::sqrt(13.0) - 0.1, 1e-6);  // the pillar, 3 cells right and 2 up
+  ASSERT_LT(cs - 0.71 * 0.2, 0.5);                     // the loose bound fell below the mouth's
+  ASSERT_NEAR(field.clearanceAt(3.9, 4.1), 0.5, 1e-6);  // the mouth
+  const OmplPlanner coarse(OmplPlannerOptions::coarse());
+  const auto r = coarse.plan(g, q);
+  EXPECT_EQ(r.status, PlanStatus::NoPathFound);
+  EXPECT_EQ(r.iterations, 0u);
+  // The same room with the mouth widened to the whole right side is left by a path.
+  cells(3.9, 3.5, 3.9, 3.5, world::OccupancyGrid::kFree);
+  cells(3.9, 4.7, 3.9, 4.7, world::OccupancyGrid::kFree);
+  expectSoundPath(g, coarse.plan(g, q), q, 0.25);
 }
 
 TEST(OmplPlanner, WideGapIsPassableForBothAndCoarseKeepsItsInflation) {
