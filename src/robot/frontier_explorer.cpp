@@ -31,7 +31,15 @@ constexpr std::uint8_t kFrontierC = 32;   // a frontier cell of this cycle
 constexpr std::uint8_t kClusteredC = 64;  // already in a cluster
 static_assert(kOccupiedC << 1 == kTightC);
 
-std::uint8_t classOf(std::int8_t v) { return v < 0 ? kUnknownC : (v <= 50 ? kFreeC : kOccupiedC); }
+constexpr std::uint8_t classOf(std::int8_t v) { return v < 0 ? kUnknownC : (v <= 50 ? kFreeC : kOccupiedC); }
+
+// classOf for every byte value, indexed by the byte as unsigned: one load per cell instead of
+// two comparisons and their branches.
+constexpr std::array<std::uint8_t, 256> kClassOf = [] {
+  std::array<std::uint8_t, 256> t{};
+  for (int b = 0; b < 256; ++b) t[b] = classOf(static_cast<std::int8_t>(static_cast<std::uint8_t>(b)));
+  return t;
+}();
 
 // Widens [x0, x1] x [y0, y1] to hold every cell of the grid that is not unknown. Reads the grid
 // eight cells at a time (a run of unknown cells is a run of 0xff bytes); values below -1 are
@@ -290,7 +298,7 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
       const int x0 = std::max(0, bx0), x1 = std::min(w, bx0 + lw);  // grid columns [x0, x1)
       const std::int8_t* row = v + static_cast<std::size_t>(y) * w;
       std::uint8_t* out_row = c + static_cast<std::size_t>(ly) * lw - bx0;
-      for (int x = x0; x < x1; ++x) out_row[x] = classOf(row[x]);
+      for (int x = x0; x < x1; ++x) out_row[x] = kClassOf[static_cast<std::uint8_t>(row[x])];
     }
     // Clearance: a free cell is tight when an occupied cell lies within reach (centre to
     // centre, min_clearance_m + half a cell, in cells): the occupied cells dilated by the disc.
