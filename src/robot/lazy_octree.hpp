@@ -18,15 +18,38 @@ namespace ctxsar::robot {
 class LazyOcTree : public octomap::OcTree {
  public:
   using octomap::OcTree::OcTree;
+  /// OccupancyOcTreeBase::updateNodeRecurs with lazy_eval, written as a loop: the same children
+  /// created (or a pruned node expanded) on the way down, the same log-odds update and clamping
+  /// at the leaf; only the recursion's sixteen calls are gone. With OctoMap's change detection
+  /// on (the mapper never turns it on), OctoMap's own recursion runs, which tracks the changes.
   void updateLeaf(const octomap::OcTreeKey& key, bool occupied) {
-    bool created_root = false;
+    const float update = occupied ? prob_hit_log : prob_miss_log;
+    bool just_created = false;
     if (root == nullptr) {
       root = new octomap::OcTreeNode();
       ++tree_size;
-      created_root = true;
+      just_created = true;
     }
-    updateNodeRecurs(root, created_root, key, 0, occupied ? prob_hit_log : prob_miss_log,
-                     /*lazy_eval=*/true);
+    if (use_change_detection) {
+      updateNodeRecurs(root, just_created, key, 0, update, /*lazy_eval=*/true);
+      return;
+    }
+    octomap::OcTreeNode* node = root;
+    for (unsigned int depth = 0; depth < tree_depth; ++depth) {
+      const unsigned int pos = octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - depth));
+      bool created = false;
+      if (!nodeChildExists(node, pos)) {
+        if (!nodeHasChildren(node) && !just_created) {
+          expandNode(node);  // a pruned node: eight copies of it
+        } else {
+          createNodeChild(node, pos);
+          created = true;
+        }
+      }
+      node = getNodeChild(node, pos);
+      just_created = created;
+    }
+    updateNodeLogOdds(node, update);
   }
 };
 
