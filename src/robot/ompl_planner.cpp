@@ -288,18 +288,23 @@ void requireFiniteEnds(const PlanRequest& request) {
     throw LogicError("OmplPlanner::plan: start and goal must be finite");
 }
 
-/// Runs `attempt(box, index)` for each box in turn until one ends other than NoPathFound; the
-/// iterations of every attempt made are summed into the result.
+/// Runs `attempt(box, index, enclosed)` for each box in turn until one ends other than
+/// NoPathFound, or sets `enclosed` (no wider box can succeed); the iterations of every attempt
+/// made are summed into the result.
 template <typename Attempt>
 PlanResult firstConclusive(const std::vector<Box>& boxes, Attempt attempt) {
   PlanResult result;
   for (std::size_t i = 0; i < boxes.size(); ++i) {
-    PlanResult r = attempt(boxes[i], i);
+    bool enclosed = false;
+    PlanResult r = attempt(boxes[i], i, enclosed);
     result.iterations += r.iterations;
+    ++result.attempts;
     if (r.status != PlanStatus::NoPathFound) {
       r.iterations = result.iterations;
+      r.attempts = result.attempts;
       return r;
     }
+    if (enclosed) break;
   }
   result.status = PlanStatus::NoPathFound;
   return result;
@@ -333,11 +338,21 @@ world::OccupancyGrid cropGrid(const world::OccupancyGrid& map, const Box& box, d
   return crop;
 }
 
+/// What the reachability check found.
+enum class Reach {
+  kConnected,  ///< a chain of cells links start and goal inside the box
+  kOpen,       ///< no chain inside the box, but the start's cells reach the box's edge
+  kEnclosed,   ///< no chain, and the start's cells stay off the box's edge: walled in
+};
+
 /// Whether an 8-connected chain of cells inside `box`, each of whose clearance meets the least
 /// requirement of any point in the cell, links the start's cell to the goal's. Every valid state
-/// lies in such a cell, so without a chain no search can succeed.
-bool cellsConnect(const ClearanceField& field, const Requirement& req, const Box& box, double sx,
-                  double sy, double gx, double gy) {
+/// lies in such a cell, so without a chain no search can succeed. Without a chain, whether the
+/// cells reached from the start's touch the box's outermost cells: if not, they are walled in
+/// (by cells that fail the requirement) and no wider box can link them to the goal either, as
+/// long as its field gives the same cells the same pass or fail (docs/navigation.md).
+Reach cellsConnect(const ClearanceField& field, const Requirement& req, const Box& box, double sx,
+                   double sy, double gx, double gy) {
   const auto& g = field.geometry();
   const double res = g.resolution_m;
   auto col = [&](double x) { return static_cast<int>(std::floor((x - g.origin_x_m) / res)); };
@@ -349,7 +364,7 @@ bool cellsConnect(const ClearanceField& field, const Requirement& req, const Box
   const int goal_x = col(gx) - x0, goal_y = row(gy) - y0;
   if (w <= 0 || h <= 0 || start_x < 0 || start_y < 0 || start_x >= w || start_y >= h ||
       goal_x < 0 || goal_y < 0 || goal_x >= w || goal_y >= h)
-    return false;
+    return Reach::kOpen;
   const double slack = 0.71 * res;
   std::vector<std::uint8_t> seen(static_cast<std::size_t>(w) * h, 0);
   auto passable = [&](int ix, int iy) {
@@ -359,9 +374,11 @@ bool cellsConnect(const ClearanceField& field, const Requirement& req, const Box
   };
   std::vector<int> queue{start_y * w + start_x};
   seen[static_cast<std::size_t>(queue.front())] = 1;
+  bool edge = false;
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const int ix = queue[head] % w, iy = queue[head] / w;
-    if (ix == goal_x && iy == goal_y) return true;
+    if (ix == goal_x && iy == goal_y) return Reach::kConnected;
+    edge = edge || ix == 0 || iy == 0 || ix == w - 1 || iy == h - 1;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         const int nx = ix + dx, ny = iy + dy;
@@ -372,7 +389,7 @@ bool cellsConnect(const ClearanceField& field, const Requirement& req, const Box
         if (passable(nx, ny)) queue.push_back(static_cast<int>(k));
       }
   }
-  return false;
+  return edge ? Reach::kOpen : Reach::kEnclosed;
 }
 
 std::vector<Waypoint> densify(const std::vector<Waypoint>& in, double spacing_m) {
@@ -474,10 +491,10 @@ PlanResult OmplPlanner::plan(const world::OccupancyGrid& map, const PlanRequest&
   // kFieldPadM inside the box are exact): building it on a whole 10^6-cell arena for every plan
   // dominated a mission's time (docs/performance.md).
   return firstConclusive(searchBoxes(g, request, options_.planning_margin_m),
-                         [&](const Box& box, std::size_t attempt) {
+                         [&](const Box& box, std::size_t attempt, bool& enclosed) {
                            const ClearanceField field(cropGrid(map, box, kFieldPadM),
                                                       options_.cells, request.is_critical);
-                           return planInBox(field, request, box, attempt);
+                           return planInBox(field, request, box, attempt, enclosed);
                          });
 }
 
@@ -485,11 +502,13 @@ PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& req
   requireFiniteEnds(request);
   return firstConclusive(
       searchBoxes(field.geometry(), request, options_.planning_margin_m),
-      [&](const Box& box, std::size_t attempt) { return planInBox(field, request, box, attempt); });
+      [&](const Box& box, std::size_t attempt, bool& enclosed) {
+        return planInBox(field, request, box, attempt, enclosed);
+      });
 }
 
 PlanResult OmplPlanner::planInBox(const ClearanceField& field, const PlanRequest& request,
-                                  const Box& box, std::size_t attempt) const {
+                                  const Box& box, std::size_t attempt, bool& enclosed) const {
   const double res = field.geometry().resolution_m;
   const double r = options_.robot_radius_m;
   const double max_step = 2.0 * (r - kCrossingBoundCells * res);
@@ -517,7 +536,17 @@ PlanResult OmplPlanner::planInBox(const ClearanceField& field, const PlanRequest
   const Requirement req{r, r + options_.inflation_m, options_.release_m, sx, sy, cs, gx, gy, cg};
   // No OMPL search where the footprint cannot fit through: a chain of cells meeting the
   // requirement is necessary for a valid path (docs/navigation.md, "Reachability first").
-  if (!cellsConnect(field, req, box, sx, sy, gx, gy)) return fail(PlanStatus::NoPathFound);
+  switch (cellsConnect(field, req, box, sx, sy, gx, gy)) {
+    case Reach::kConnected:
+      break;
+    case Reach::kEnclosed:
+      // A wider box's field gives these cells the same pass or fail: clearances below
+      // kFieldPadM are exact in both fields, and no requirement exceeds it.
+      enclosed = req.inflated_m <= kFieldPadM;
+      return fail(PlanStatus::NoPathFound);
+    case Reach::kOpen:
+      return fail(PlanStatus::NoPathFound);
+  }
   const bool fine = options_.setup == OmplSetup::Fine;
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
   ob::RealVectorBounds bounds(2);

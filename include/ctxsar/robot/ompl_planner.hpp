@@ -116,8 +116,10 @@ class OmplPlanner final : public PathPlanner {
 
  private:
   /// One attempt: the status checks, the reachability check, then the OMPL search in `box`.
+  /// Sets `enclosed` when the reachability check found the start's cells walled in inside the
+  /// box without the goal, so that a wider box cannot succeed either.
   PlanResult planInBox(const ClearanceField& field, const PlanRequest& request, const Box& box,
-                       std::size_t attempt) const;
+                       std::size_t attempt, bool& enclosed) const;
 
   OmplPlannerOptions options_;
 };

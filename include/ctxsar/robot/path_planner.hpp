@@ -62,6 +62,9 @@ struct PlanResult {
   double length_m = 0.0;         ///< polyline length of `path`
   double min_clearance_m = 0.0;  ///< smallest obstacle clearance along `path` (see ClearanceField)
   std::uint64_t iterations = 0;  ///< planner iterations spent (all attempts)
+  /// Search boxes tried (each with its own clearance field): OmplPlanner tries a wider box
+  /// after a failed one unless the failure shows that no wider box can succeed.
+  std::uint32_t attempts = 0;
 };
 
 /// A geometric planner on an occupancy grid. plan() is const and thread-safe for the

@@ -130,6 +130,44 @@ TEST(OmplPlanner, APocketWhoseOnlyWayOutIsTooNarrowCostsNoSearch) {
   expectSoundPath(g, coarse.plan(g, q), q, 0.25);
 }
 
+TEST(OmplPlanner, AWalledInStartSkipsTheWiderRetryBoxAnOpenOneGetsIt) {
+  // A 100 m arena on the mission's grid: the coarse setup's first box is the start and goal's
+  // bounding box grown by 15 m, its retry box by 45 m.
+  const OmplPlanner coarse(OmplPlannerOptions::coarse());
+  {
+    // The pocket of the test above, 40 m into the arena: walled in well inside the first box.
+    auto g = makeGrid(100.0, 100.0, 0.2);
+    addBorder(g);
+    auto cells = [&g](double x0, double y0, double x1, double y1) {
+      fillRect(g, 40.0 + x0 - 0.01, 40.0 + y0 - 0.01, 40.0 + x1 + 0.01, 40.0 + y1 + 0.01);
+    };
+    cells(2.3, 3.3, 2.3, 4.9);
+    cells(2.3, 3.3, 3.9, 3.3);
+    cells(2.3, 4.9, 3.9, 4.9);
+    cells(3.9, 3.3, 3.9, 3.5);
+    cells(3.9, 4.7, 3.9, 4.9);
+    cells(2.5, 4.5, 2.5, 4.5);
+    const auto r = coarse.plan(g, request(43.1, 44.1, 53.0, 44.1));
+    EXPECT_EQ(r.status, PlanStatus::NoPathFound);
+    EXPECT_EQ(r.iterations, 0u);
+    EXPECT_EQ(r.attempts, 1u);  // the retry box could only have found the same walls
+  }
+  {
+    // A wall between start and goal whose only gap (y 80 to 84) lies outside the first box
+    // (y up to 59) but inside the retry box (y up to 89): the start's cells reach the first
+    // box's edge, so the retry runs, and finds the detour.
+    auto g = makeGrid(100.0, 100.0, 0.2);
+    addBorder(g);
+    fillRect(g, 47.8, 0.0, 48.2, 80.0);
+    fillRect(g, 47.8, 84.0, 48.2, 100.0);
+    const auto q = request(43.0, 44.0, 53.0, 44.0);
+    const auto r = coarse.plan(g, q);
+    expectSoundPath(g, r, q, 0.25);
+    EXPECT_EQ(r.attempts, 2u);
+    EXPECT_GT(r.length_m, 70.0);  // up to the gap and back down
+  }
+}
+
 TEST(OmplPlanner, WideGapIsPassableForBothAndCoarseKeepsItsInflation) {
   const auto g = wallWithGap(1.6);
   const auto q = request(2.0, 1.5, 10.0, 4.5);
