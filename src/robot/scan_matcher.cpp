@@ -1,5 +1,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <ctxsar/core/error.hpp>
@@ -261,19 +262,21 @@ void ScanMatcher::addKeyframe(const LaserScan& scan, const Pose2D& pose) {
   const double link = options_.normal_neighbour_max_m;
   for (std::size_t i = 0; i < world.size(); ++i) {
     Eigen::Vector2d sum = world[i];
-    std::vector<std::size_t> members{i};
+    std::array<std::size_t, 5> members{i};  // i and at most four neighbours: no allocation
+    std::size_t count = 1;
     for (std::size_t j = (i >= 2 ? i - 2 : 0); j < std::min(world.size(), i + 3); ++j) {
       if (j == i) continue;
       const double steps =
           std::abs(static_cast<double>(sp.beam[j]) - static_cast<double>(sp.beam[i]));
       if (steps > 2.0 || (world[j] - world[i]).norm() > link * steps) continue;
-      members.push_back(j);
+      members[count++] = j;
       sum += world[j];
     }
-    if (members.size() < 2) continue;  // an isolated return defines no line
-    const Eigen::Vector2d mean = sum / static_cast<double>(members.size());
+    if (count < 2) continue;  // an isolated return defines no line
+    const Eigen::Vector2d mean = sum / static_cast<double>(count);
     Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (const std::size_t j : members) cov += (world[j] - mean) * (world[j] - mean).transpose();
+    for (std::size_t m = 0; m < count; ++m)
+      cov += (world[members[m]] - mean) * (world[members[m]] - mean).transpose();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
     kf.push_back({world[i], es.eigenvectors().col(0).normalized()});
   }
