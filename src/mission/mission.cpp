@@ -545,7 +545,7 @@ robot::VelocityCommand Mission::Impl::control(double t_s, bool explore_tick) {
     if (explore_tick || explore_now) {
       const bool explore_now_forced = explore_now;
       ScopedTimer timer(prof.frontiers_s);
-      const auto& r = explorer->update(mapper->grid(), pose.x_m, pose.y_m);
+      const auto& r = explorer->update(mapper->grid(), pose.x_m, pose.y_m, &mapper->exploredBox());
       ++prof.frontier_updates;
       timer.stop();
       explore_now = false;

@@ -250,7 +250,8 @@ void FrontierExplorer::assignIds(std::vector<Frontier>& fresh, int w, int h) {
 }
 
 const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& map, double robot_x_m,
-                                                  double robot_y_m) {
+                                                  double robot_y_m,
+                                                  const world::CellBox* known_bound) {
   const world::GridGeometry& g = map.geometry;
   const std::size_t n = static_cast<std::size_t>(std::max(0, g.width)) *
                         static_cast<std::size_t>(std::max(0, g.height));
@@ -285,7 +286,16 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
     const int sx = static_cast<int>(fx), sy = static_cast<int>(fy);
     const std::int8_t* v = map.data.data();
     int kx0 = sx, kx1 = sx, ky0 = sy, ky1 = sy;
-    knownBox(v, w, h, kx0, kx1, ky0, ky1);
+    if (known_bound == nullptr) {
+      knownBox(v, w, h, kx0, kx1, ky0, ky1);
+    } else if (!known_bound->empty()) {
+      // Clipped to the grid. A looser box than knownBox()'s only costs more: every result
+      // reads cells by their grid position, and none depends on where the window begins.
+      kx0 = std::min(kx0, std::max(0, known_bound->min_ix));
+      kx1 = std::max(kx1, std::min(w - 1, known_bound->max_ix));
+      ky0 = std::min(ky0, std::max(0, known_bound->min_iy));
+      ky1 = std::max(ky1, std::min(h - 1, known_bound->max_iy));
+    }
     bx0 = kx0 - 1, by0 = ky0 - 1;
     lw = kx1 - kx0 + 3;
     const int lh = ky1 - ky0 + 3;

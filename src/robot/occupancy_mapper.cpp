@@ -129,6 +129,8 @@ void OccupancyMapper::update(std::size_t index, std::int16_t delta) {
   if (value != world::OccupancyGrid::kUnknown && !explored_[index]) {
     explored_[index] = 1;
     ++explored_cells_;
+    const int w = grid_.geometry.width;
+    explored_box_.add(static_cast<int>(index % w), static_cast<int>(index / w));
   }
   published = value;
   if (!changed_flag_[index]) {
@@ -266,6 +268,7 @@ void OccupancyMapper::clear() {
   known_cells_ = 0;
   std::fill(explored_.begin(), explored_.end(), 0);
   explored_cells_ = 0;
+  explored_box_ = {};
 }
 
 }  // namespace ctxsar::robot

@@ -136,8 +136,12 @@ class FrontierExplorer {
   /// the robot's cell whatever its value. A robot off the grid finds no frontier. Throws
   /// ctxsar::LogicError when the map's data size disagrees with its geometry or it has more
   /// than 3e8 cells.
+  ///
+  /// `known_bound`, when given, is a box outside which every cell of `map` is unknown (e.g.
+  /// OccupancyMapper::exploredBox()): the update then works in it instead of scanning the whole
+  /// grid for the known cells, with the same result. A wrong bound loses the frontiers outside it.
   const ExplorationResult& update(const world::OccupancyGrid& map, double robot_x_m,
-                                  double robot_y_m);
+                                  double robot_y_m, const world::CellBox* known_bound = nullptr);
 
   /// The last update()'s result.
   const ExplorationResult& result() const { return result_; }

@@ -77,6 +77,9 @@ class OccupancyMapper {
   std::size_t exploredCellCount() const { return explored_cells_; }
   /// exploredCellCount() times the cell area: the paper's "explored area" (Table 5), m².
   double exploredAreaM2() const;
+  /// The bounding box of the explored cells: every cell outside it is unknown (a cell inside
+  /// may be unknown again). Empty before the first observation; never shrinks until clear().
+  const world::CellBox& exploredBox() const { return explored_box_; }
   /// Returns the cells that changed since the previous call and forgets them.
   MapChanges takeChanges();
   /// Forgets the occupied cells whose centre lies within radius_m of (x_m, y_m) (world frame):
@@ -102,6 +105,7 @@ class OccupancyMapper {
   std::size_t known_cells_ = 0;
   std::vector<std::uint8_t> explored_;  // per cell: ever published known
   std::size_t explored_cells_ = 0;
+  world::CellBox explored_box_;
 };
 
 }  // namespace ctxsar::robot

@@ -17,6 +17,25 @@ struct Cell {
   friend bool operator==(const Cell&, const Cell&) = default;
 };
 
+/// An inclusive box of cells, [min_ix, max_ix] x [min_iy, max_iy]; empty when max < min.
+struct CellBox {
+  int min_ix = 0, min_iy = 0, max_ix = -1, max_iy = -1;
+  bool empty() const { return max_ix < min_ix || max_iy < min_iy; }
+  /// Grows the box to hold (ix, iy).
+  void add(int ix, int iy) {
+    if (empty()) {
+      min_ix = max_ix = ix;
+      min_iy = max_iy = iy;
+      return;
+    }
+    if (ix < min_ix) min_ix = ix;
+    if (ix > max_ix) max_ix = ix;
+    if (iy < min_iy) min_iy = iy;
+    if (iy > max_iy) max_iy = iy;
+  }
+  friend bool operator==(const CellBox&, const CellBox&) = default;
+};
+
 /// Where a grid lies in the world frame. The origin is the world pose (x, y, yaw) of the
 /// lower-left corner of cell (0, 0), as in nav2's map YAML. yaw is kept but, as in nav2's
 /// map_server, not applied to lookups (every nav2 consumer assumes 0).

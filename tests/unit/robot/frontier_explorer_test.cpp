@@ -592,6 +592,29 @@ TEST(FrontierExplorer, MatchesAPlainReferenceOnRandomGrids) {
           EXPECT_EQ(mine[i].goal, want.frontiers[i].goal);
           EXPECT_EQ(mine[i].dist_tenths, want.frontiers[i].dist_tenths);
         }
+        // A bound of the known cells (the exact box, the whole grid, a box reaching past the
+        // grid) gives the same result as scanning the grid for them.
+        world::CellBox exact;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x)
+            if (map.data[static_cast<std::size_t>(y) * w + x] != OccupancyGrid::kUnknown)
+              exact.add(x, y);
+        const world::CellBox whole{0, 0, w - 1, h - 1}, past{-5, -3, w + 7, h + 2};
+        for (const world::CellBox& bound : {exact, whole, past}) {
+          FrontierExplorer b(o);
+          const auto& r = b.update(map, rx, ry, &bound);
+          EXPECT_EQ(r.cells_visited, got.cells_visited);
+          EXPECT_EQ(r.frontier_cells, got.frontier_cells);
+          EXPECT_EQ(r.goal, got.goal);
+          ASSERT_EQ(r.frontiers.size(), got.frontiers.size());
+          for (std::size_t i = 0; i < r.frontiers.size(); ++i) {
+            EXPECT_EQ(r.frontiers[i].id, got.frontiers[i].id);
+            EXPECT_EQ(r.frontiers[i].cells, got.frontiers[i].cells);
+            EXPECT_EQ(r.frontiers[i].path_distance_m, got.frontiers[i].path_distance_m);
+            EXPECT_EQ(r.frontiers[i].goal_x_m, got.frontiers[i].goal_x_m);
+            EXPECT_EQ(r.frontiers[i].goal_y_m, got.frontiers[i].goal_y_m);
+          }
+        }
         ++compared;
         with_frontiers += !mine.empty();
       }

@@ -158,8 +158,17 @@ TEST(OccupancyMapper, ExploredAreaNeverShrinksWhenACellTurnsUnknownAgain) {
   EXPECT_GT(m.exploredCellCount(), explored);  // the longer beam explored ten more cells
   const double r = m.geometry().resolution_m;
   EXPECT_DOUBLE_EQ(m.exploredAreaM2(), m.exploredCellCount() * r * r);
+  // The explored box is the box of every cell ever known: it keeps (30, 10), unknown again.
+  world::CellBox want;
+  const auto& g = m.grid().geometry;
+  for (int iy = 0; iy < g.height; ++iy)
+    for (int ix = 0; ix < g.width; ++ix)
+      if (at(m, ix, iy) != OccupancyGrid::kUnknown) want.add(ix, iy);
+  want.add(30, 10);
+  EXPECT_EQ(m.exploredBox(), want);
   m.clear();
   EXPECT_EQ(m.exploredCellCount(), 0u);
+  EXPECT_TRUE(m.exploredBox().empty());
 }
 
 TEST(OccupancyMapper, AHitWinsOverAMissInTheSameScanAndEachCellUpdatesOnce) {
