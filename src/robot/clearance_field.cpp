@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/robot/clearance_field.hpp>
@@ -87,17 +88,34 @@ ClearanceField::ClearanceField(const world::OccupancyGrid& map,
   clearance_m_.assign(n, std::numeric_limits<float>::infinity());
   if (!any_obstacle) return;
 
-  // Columns, then rows (the transform is separable).
+  // Columns, then rows (the transform is separable). The columns' input is 0 or kInf, so
+  // their transform is the squared distance to the column's nearest obstacle cell, found by a
+  // scan down and a scan up, row by row (contiguous, unlike a column's stride): the same
+  // integers the general transform gives, and kInf where a column has no obstacle (there the
+  // general one gave kInf plus a little, which the row pass never picks: any_obstacle means
+  // every row holds a finite value).
+  std::vector<int> nearest(static_cast<std::size_t>(w), -1);  // per column, -1: none yet
+  for (int iy = 0; iy < h; ++iy) {
+    double* row = sq.data() + static_cast<std::size_t>(iy) * w;
+    for (int ix = 0; ix < w; ++ix) {
+      if (row[ix] == 0.0) nearest[ix] = iy;
+      const double gap = nearest[ix] < 0 ? 0.0 : static_cast<double>(iy - nearest[ix]);
+      row[ix] = nearest[ix] < 0 ? kInf : gap * gap;
+    }
+  }
+  std::fill(nearest.begin(), nearest.end(), -1);
+  for (int iy = h - 1; iy >= 0; --iy) {
+    double* row = sq.data() + static_cast<std::size_t>(iy) * w;
+    for (int ix = 0; ix < w; ++ix) {
+      if (row[ix] == 0.0) nearest[ix] = iy;
+      if (nearest[ix] < 0) continue;
+      const double gap = static_cast<double>(nearest[ix] - iy);
+      row[ix] = std::min(row[ix], gap * gap);
+    }
+  }
   const int longest = std::max(w, h);
   std::vector<double> f(longest), d(longest), z(longest + 1);
   std::vector<int> v(longest);
-  f.resize(h);
-  d.resize(h);
-  for (int ix = 0; ix < w; ++ix) {
-    for (int iy = 0; iy < h; ++iy) f[iy] = sq[static_cast<std::size_t>(iy) * w + ix];
-    distanceTransform1d(f, d, v, z);
-    for (int iy = 0; iy < h; ++iy) sq[static_cast<std::size_t>(iy) * w + ix] = d[iy];
-  }
   f.resize(w);
   d.resize(w);
   for (int iy = 0; iy < h; ++iy) {

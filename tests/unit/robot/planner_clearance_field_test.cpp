@@ -4,6 +4,8 @@
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/robot/clearance_field.hpp>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "planner_test_grids.hpp"
 
@@ -35,6 +37,25 @@ TEST(ClearanceField, MatchesBruteForceOnARandomGrid) {
       ASSERT_NEAR(field.clearanceAt((ix + 0.5) * res, (iy + 0.5) * res), expected, 1e-5)
           << ix << ", " << iy;
     }
+}
+
+TEST(ClearanceField, MatchesBruteForceWhereMostColumnsAndRowsHoldNoObstacle) {
+  // Three obstacle cells in a 70 x 30 grid (and then one): the column pass leaves most
+  // columns without a finite value, so every distance comes from the row pass.
+  for (const std::vector<std::pair<int, int>>& obstacles :
+       std::vector<std::vector<std::pair<int, int>>>{{{5, 3}, {60, 25}, {33, 14}}, {{69, 0}}}) {
+    auto g = makeGrid(7.0, 3.0, 0.1);
+    for (const auto& [x, y] : obstacles) g.at({x, y}) = OccupancyGrid::kOccupied;
+    const ClearanceField field(g, {});
+    for (int iy = 0; iy < g.geometry.height; ++iy)
+      for (int ix = 0; ix < g.geometry.width; ++ix) {
+        double best = 1e9;
+        for (const auto& [x, y] : obstacles) best = std::min(best, std::hypot(ix - x, iy - y));
+        const double expected = best == 0.0 ? 0.0 : (best - 0.5) * 0.1;
+        ASSERT_NEAR(field.clearanceAt((ix + 0.5) * 0.1, (iy + 0.5) * 0.1), expected, 1e-5)
+            << ix << ", " << iy;
+      }
+  }
 }
 
 TEST(ClearanceField, UnknownCriticalAndOffGridCells) {
