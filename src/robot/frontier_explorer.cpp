@@ -31,13 +31,16 @@ constexpr std::uint8_t kFrontierC = 32;   // a frontier cell of this cycle
 constexpr std::uint8_t kClusteredC = 64;  // already in a cluster
 static_assert(kOccupiedC << 1 == kTightC);
 
-constexpr std::uint8_t classOf(std::int8_t v) { return v < 0 ? kUnknownC : (v <= 50 ? kFreeC : kOccupiedC); }
+constexpr std::uint8_t classOf(std::int8_t v) {
+  return v < 0 ? kUnknownC : (v <= 50 ? kFreeC : kOccupiedC);
+}
 
 // classOf for every byte value, indexed by the byte as unsigned: one load per cell instead of
 // two comparisons and their branches.
 constexpr std::array<std::uint8_t, 256> kClassOf = [] {
   std::array<std::uint8_t, 256> t{};
-  for (int b = 0; b < 256; ++b) t[b] = classOf(static_cast<std::int8_t>(static_cast<std::uint8_t>(b)));
+  for (int b = 0; b < 256; ++b)
+    t[b] = classOf(static_cast<std::int8_t>(static_cast<std::uint8_t>(b)));
   return t;
 }();
 

@@ -36,7 +36,8 @@ class LazyOcTree : public octomap::OcTree {
     }
     octomap::OcTreeNode* node = root;
     for (unsigned int depth = 0; depth < tree_depth; ++depth) {
-      const unsigned int pos = octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - depth));
+      const unsigned int pos =
+          octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - depth));
       bool created = false;
       if (!nodeChildExists(node, pos)) {
         if (!nodeHasChildren(node) && !just_created) {

@@ -500,11 +500,10 @@ PlanResult OmplPlanner::plan(const world::OccupancyGrid& map, const PlanRequest&
 
 PlanResult OmplPlanner::plan(const ClearanceField& field, const PlanRequest& request) const {
   requireFiniteEnds(request);
-  return firstConclusive(
-      searchBoxes(field.geometry(), request, options_.planning_margin_m),
-      [&](const Box& box, std::size_t attempt, bool& enclosed) {
-        return planInBox(field, request, box, attempt, enclosed);
-      });
+  return firstConclusive(searchBoxes(field.geometry(), request, options_.planning_margin_m),
+                         [&](const Box& box, std::size_t attempt, bool& enclosed) {
+                           return planInBox(field, request, box, attempt, enclosed);
+                         });
 }
 
 PlanResult OmplPlanner::planInBox(const ClearanceField& field, const PlanRequest& request,

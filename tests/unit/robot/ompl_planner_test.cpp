@@ -117,8 +117,8 @@ TEST(OmplPlanner, APocketWhoseOnlyWayOutIsTooNarrowCostsNoSearch) {
   const ClearanceField field(g, OmplPlannerOptions::coarse().cells);
   const auto q = request(3.1, 4.1, 9.0, 4.1);
   const double cs = field.clearanceAt(q.start.x_m, q.start.y_m);
-  ASSERT_NEAR(cs, 0.2 * std::sqrt(13.0) - 0.1, 1e-6);  // the pillar, 3 cells right and 2 up
-  ASSERT_LT(cs - 0.71 * 0.2, 0.5);                     // the loose bound fell below the mouth's
+  ASSERT_NEAR(cs, 0.2 * std::sqrt(13.0) - 0.1, 1e-6);   // the pillar, 3 cells left and 2 up
+  ASSERT_LT(cs - 0.71 * 0.2, 0.5);                      // the loose bound fell below the mouth's
   ASSERT_NEAR(field.clearanceAt(3.9, 4.1), 0.5, 1e-6);  // the mouth
   const OmplPlanner coarse(OmplPlannerOptions::coarse());
   const auto r = coarse.plan(g, q);
