@@ -120,7 +120,10 @@ class KeySearch {
  public:
   explicit KeySearch(const octomap::OcTree& t) : tree_(t) { path_[0] = t.getRoot(); }
   const octomap::OcTreeNode* find(const octomap::OcTreeKey& key) {
-    if (path_[0] == nullptr) return nullptr;
+    if (path_[0] == nullptr) {
+      missing_bits_ = 16;
+      return nullptr;
+    }
     constexpr int kDepth = 16;  // octomap::OcTree's tree_depth
     int from = 0;               // the depth from which the path must be walked again
     if (have_last_) {
@@ -139,6 +142,7 @@ class KeySearch {
       if (!tree_.nodeChildExists(node, pos)) {
         valid_ = d;
         result_ = tree_.nodeHasChildren(node) ? nullptr : node;
+        missing_bits_ = kDepth - 1 - d;  // the absent child at depth d + 1 spans 2^(15 - d)
         return result_;
       }
       node = tree_.getNodeChild(node, pos);
@@ -148,6 +152,10 @@ class KeySearch {
     result_ = node;
     return result_;
   }
+  /// After find() returned nullptr: the absent subtree around the key spans the keys that
+  /// agree with it in all but their low missingBits() bits (on every axis), all of them
+  /// unknown too.
+  int missingBits() const { return missing_bits_; }
 
  private:
   const octomap::OcTree& tree_;
@@ -156,6 +164,7 @@ class KeySearch {
   bool have_last_ = false;
   octomap::OcTreeKey last_;
   const octomap::OcTreeNode* result_ = nullptr;
+  int missing_bits_ = 0;
 };
 
 constexpr std::uint64_t kUpdateSeparator = ~std::uint64_t{0};  // never a 48-bit key
@@ -489,6 +498,11 @@ ColumnState readColumn(const octomap::OcTree& t, KeySearch& search, const ZStatT
         return ColumnState::kGround;
       }
       if (t.keyToCoord(k.k[2]) + half <= free_limit) free_below = true;
+    } else {
+      // Unknown, and so is the rest of the absent subtree below this voxel in the column:
+      // go on from its lowest voxel (reading them one by one changed nothing).
+      const unsigned low = kz & ~((1u << search.missingBits()) - 1u);
+      kz = std::max(low, static_cast<unsigned>(bottom[2]));
     }
     if (kz == bottom[2]) break;
   }
