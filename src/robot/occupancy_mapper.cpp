@@ -124,28 +124,19 @@ void OccupancyMapper::update(std::size_t index, std::int16_t delta) {
                                                    : world::OccupancyGrid::kUnknown;
   std::int8_t& published = grid_.data[index];
   if (value == published) return;
+  const int w = grid_.geometry.width;
+  const world::Cell c{static_cast<int>(index % w), static_cast<int>(index / w)};
   if (published == world::OccupancyGrid::kUnknown) ++known_cells_;
   if (value == world::OccupancyGrid::kUnknown) --known_cells_;
   if (value != world::OccupancyGrid::kUnknown && !explored_[index]) {
     explored_[index] = 1;
     ++explored_cells_;
-    const int w = grid_.geometry.width;
-    explored_box_.add(static_cast<int>(index % w), static_cast<int>(index / w));
+    explored_box_.add(c.ix, c.iy);
   }
   published = value;
   if (!changed_flag_[index]) {
     changed_flag_[index] = true;
-    const int w = grid_.geometry.width;
-    const world::Cell c{static_cast<int>(index % w), static_cast<int>(index / w)};
-    if (changes_.cells.empty()) {
-      changes_.min_ix = changes_.max_ix = c.ix;
-      changes_.min_iy = changes_.max_iy = c.iy;
-    } else {
-      changes_.min_ix = std::min(changes_.min_ix, c.ix);
-      changes_.max_ix = std::max(changes_.max_ix, c.ix);
-      changes_.min_iy = std::min(changes_.min_iy, c.iy);
-      changes_.max_iy = std::max(changes_.max_iy, c.iy);
-    }
+    changes_.add(c.ix, c.iy);
     changes_.cells.push_back(c);
   }
 }

@@ -37,10 +37,9 @@ struct OccupancyMapperParams {
 };
 
 /// The cells whose published value (100 / 0 / -1) changed since the last takeChanges(), each
-/// listed once, with their bounding box (inclusive; meaningless when `cells` is empty).
-struct MapChanges {
+/// listed once, with their bounding box (the CellBox part, inclusive; empty with `cells`).
+struct MapChanges : world::CellBox {
   std::vector<world::Cell> cells;
-  int min_ix = 0, min_iy = 0, max_ix = -1, max_iy = -1;
   bool empty() const { return cells.empty(); }
 };
 

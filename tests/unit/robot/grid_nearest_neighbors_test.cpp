@@ -103,8 +103,9 @@ TEST(GridNearestNeighbors, RadiusQueriesAndRemovalMatchALinearScan) {
 }
 
 TEST(GridNearestNeighbors, PointsTooSpreadForTheBucketArrayStillGetExactAnswers) {
-  // 1 cm buckets over points 2 km apart would need 4e10 buckets: past the dense array's limit (2^20),
-  // every query is a linear scan, with the same answers (and the points before the switch kept).
+  // 1 cm buckets over points 2 km apart would need 4e10 buckets: past the dense array's limit
+  // (2^20), every query is a linear scan, with the same answers (and the points before the
+  // switch kept).
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> near(0.0, 1.0), far(-1000.0, 1000.0);
   std::vector<P> pts;
