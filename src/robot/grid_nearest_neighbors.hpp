@@ -108,14 +108,15 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
       const Point q = point_(data);
       const auto [cx, cy] = cellOf(q);
       const double edge = edgeDistance(q, cx, cy);
-      for (int j = 0;; ++j) {
+      // The rings before the first one that reaches the points' cells are empty.
+      for (int j = ringToBounds(cx, cy);; ++j) {
         if (j > 0 && heap_.size() == k) {
           const double lb = (j - 1) * cell_m_ + edge;
           if (lb * lb > heap_.front().first.first) break;
         }
         if (coversBounds(cx, cy, j - 1)) break;  // every point was seen
-        if (static_cast<std::size_t>(2 * j + 1) * (2 * j + 1) > 2 * live_) {
-          heap_.clear();  // a ring as large as the tree: a scan is cheaper
+        if (squareCells(cx, cy, j) > 2 * live_) {
+          heap_.clear();  // rings as large as the tree: a scan is cheaper
           linearK(data, k);
           break;
         }
@@ -142,7 +143,7 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
       const Point q = point_(data);
       const auto [cx, cy] = cellOf(q);
       const double edge = edgeDistance(q, cx, cy);
-      for (int j = 0;; ++j) {
+      for (int j = ringToBounds(cx, cy);; ++j) {
         if (j > 0 && (j - 1) * cell_m_ + edge > radius) break;
         if (coversBounds(cx, cy, j - 1)) break;
         forRing(cx, cy, j, [&](std::uint32_t index) { take(index, distance2(data, q, index)); });
@@ -229,27 +230,45 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
     return j >= 0 && cx - j <= min_cx_ && cx + j >= max_cx_ && cy - j <= min_cy_ &&
            cy + j >= max_cy_;
   }
-  /// Calls f(index) for every point in the cells at Chebyshev distance exactly j from (cx, cy).
+  /// The first ring around (cx, cy) that reaches a cell of the points' bounds (0 inside them).
+  int ringToBounds(int cx, int cy) const {
+    return std::max({0, min_cx_ - cx, cx - max_cx_, min_cy_ - cy, cy - max_cy_});
+  }
+  /// The cells of rings 0..j around (cx, cy) within the points' bounds: what a search out to
+  /// ring j reads.
+  std::size_t squareCells(int cx, int cy, int j) const {
+    const std::int64_t nx =
+        std::int64_t{std::min(cx + j, max_cx_)} - std::max(cx - j, min_cx_) + 1;
+    const std::int64_t ny =
+        std::int64_t{std::min(cy + j, max_cy_)} - std::max(cy - j, min_cy_) + 1;
+    return nx > 0 && ny > 0 ? static_cast<std::size_t>(nx * ny) : 0;
+  }
+  /// Calls f(index) for every point in the cells at Chebyshev distance exactly j from (cx, cy),
+  /// reading only the ring's cells within the points' bounds (the order of the calls does not
+  /// matter: every answer is ordered by (distance, insertion index)).
   template <typename F>
   void forRing(int cx, int cy, int j, F&& f) const {
-    auto visit = [&](int x, int y) {
-      if (x < min_cx_ || x > max_cx_ || y < min_cy_ || y > max_cy_) return;  // inside cells_
+    auto visit = [&](int x, int y) {  // (x, y) within the bounds, hence inside cells_
       const auto& b = cells_[static_cast<std::size_t>(y - gy0_) * static_cast<std::size_t>(gnx_) +
                              static_cast<std::size_t>(x - gx0_)];
       for (const std::uint32_t index : b) f(index);
     };
+    const auto in_x = [&](int x) { return x >= min_cx_ && x <= max_cx_; };
+    const auto in_y = [&](int y) { return y >= min_cy_ && y <= max_cy_; };
     if (j == 0) {
-      visit(cx, cy);
+      if (in_x(cx) && in_y(cy)) visit(cx, cy);
       return;
     }
-    for (int x = cx - j; x <= cx + j; ++x) {
-      visit(x, cy - j);
-      visit(x, cy + j);
-    }
-    for (int y = cy - j + 1; y <= cy + j - 1; ++y) {
-      visit(cx - j, y);
-      visit(cx + j, y);
-    }
+    const int x0 = std::max(cx - j, min_cx_), x1 = std::min(cx + j, max_cx_);
+    if (in_y(cy - j))
+      for (int x = x0; x <= x1; ++x) visit(x, cy - j);
+    if (in_y(cy + j))
+      for (int x = x0; x <= x1; ++x) visit(x, cy + j);
+    const int y0 = std::max(cy - j + 1, min_cy_), y1 = std::min(cy + j - 1, max_cy_);
+    if (in_x(cx - j))
+      for (int y = y0; y <= y1; ++y) visit(cx - j, y);
+    if (in_x(cx + j))
+      for (int y = y0; y <= y1; ++y) visit(cx + j, y);
   }
   double distance2(const T& data, const Point& q, std::uint32_t index) const {
     if (!point_) {

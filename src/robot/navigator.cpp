@@ -212,8 +212,15 @@ const OmplPlannerOptions& Navigator::setupOptions() const {
 }
 
 bool Navigator::nearStallObstacle(double x_m, double y_m) const {
-  for (const auto& o : stall_obstacles_)
-    if (std::hypot(x_m - o.x_m, y_m - o.y_m) <= options_.stall_obstacle_radius_m) return true;
+  // Squared distances settle all but the points within a nanometre of the radius (the same
+  // answer as std::hypot alone, which was half the cost of checking a path).
+  const double r = options_.stall_obstacle_radius_m;
+  const double outside2 = (r + 1e-9) * (r + 1e-9);
+  for (const auto& o : stall_obstacles_) {
+    const double dx = x_m - o.x_m, dy = y_m - o.y_m, d2 = dx * dx + dy * dy;
+    if (d2 > outside2) continue;
+    if (std::hypot(dx, dy) <= r) return true;
+  }
   return false;
 }
 

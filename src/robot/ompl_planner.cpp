@@ -81,14 +81,37 @@ std::uint32_t subSeed(std::uint64_t seed, std::uint64_t salt) {
 /// and the goal to what those points have (never below the footprint): within release_m of
 /// them the requirement stays at their clearance, then it ramps up at 1 m per metre.
 struct Requirement {
+  Requirement(double footprint, double inflated, double release, double start_x, double start_y,
+              double start_clearance, double goal_x, double goal_y, double goal_clearance)
+      : footprint_m(footprint),
+        inflated_m(inflated),
+        release_m(release),
+        sx(start_x),
+        sy(start_y),
+        start_clearance_m(start_clearance),
+        gx(goal_x),
+        gy(goal_y),
+        goal_clearance_m(goal_clearance),
+        start_far2(farSquared(start_clearance)),
+        goal_far2(farSquared(goal_clearance)) {}
   double footprint_m, inflated_m, release_m;
   double sx, sy, start_clearance_m;
   double gx, gy, goal_clearance_m;
+  /// Squared distances from the start and the goal beyond which that end's relaxed term is
+  /// surely >= inflated_m (see at()).
+  double start_far2, goal_far2;
+
   double relaxed(double x, double y) const {
     return std::min(start_clearance_m + std::max(0.0, std::hypot(x - sx, y - sy) - release_m),
                     goal_clearance_m + std::max(0.0, std::hypot(x - gx, y - gy) - release_m));
   }
+  /// The clearance required at (x, y). Most states of a search are far from both ends, where
+  /// the answer is inflated_m whatever the exact distances: that is decided on squared
+  /// distances with a nanometre to spare, and std::hypot runs only near the ends (the same
+  /// value either way; a validity check made two hypot calls before).
   double at(double x, double y) const {
+    const double dsx = x - sx, dsy = y - sy, dgx = x - gx, dgy = y - gy;
+    if (dsx * dsx + dsy * dsy > start_far2 && dgx * dgx + dgy * dgy > goal_far2) return inflated_m;
     return std::min(inflated_m, std::max(footprint_m, relaxed(x, y)));
   }
   /// The least at() within `slack_m` of (x, y): each point's relaxed term is least where the
@@ -101,6 +124,17 @@ struct Requirement {
     const double near_goal = std::max(0.0, std::hypot(x - gx, y - gy) - slack_m - release_m);
     const double least = std::min(start_clearance_m + near_start, goal_clearance_m + near_goal);
     return std::min(inflated_m, std::max(footprint_m, least));
+  }
+
+ private:
+  /// An end of clearance c: its term c + max(0, d - release_m) is >= inflated_m once d >=
+  /// release_m + (inflated_m - c). Beyond that plus 2 nm (d^2 and hypot agree far better, and
+  /// the term's own roundings are ~1e-16 m), the term is surely >= inflated_m.
+  double farSquared(double c) const {
+    if (c >= inflated_m) return 0.0;  // the term is >= c >= inflated_m everywhere (d^2 > 0)
+    if (!(c < inflated_m)) return std::numeric_limits<double>::infinity();  // NaN: never skip
+    const double d = release_m + (inflated_m - c) + 2e-9;
+    return d * d;
   }
 };
 

@@ -102,6 +102,39 @@ TEST(GridNearestNeighbors, RadiusQueriesAndRemovalMatchALinearScan) {
   }
 }
 
+// A query far from the points starts at the first ring that reaches their bounds and reads
+// only the rings' cells within them: the answers must still be every nearest point (a search
+// that starts one ring too far, or clips one cell too many, misses the points on the edge).
+TEST(GridNearestNeighbors, QueriesOutsideThePointsBoundsGetExactAnswers) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> strip_x(0.0, 12.0), strip_y(4.0, 4.6), q(-30.0, 40.0);
+  std::vector<P> pts(600);
+  for (auto& p : pts) p = {strip_x(rng), strip_y(rng)};
+  std::vector<bool> removed(pts.size(), false);
+  NN nn = makeNN(0.5);
+  for (const auto& p : pts) nn.add(&p);
+  for (std::size_t i = 0; i < pts.size(); i += 5) {
+    ASSERT_TRUE(nn.remove(&pts[i]));
+    removed[i] = true;
+  }
+  std::vector<const P*> got;
+  for (int t = 0; t < 400; ++t) {
+    const P at{q(rng), q(rng)};
+    for (std::size_t k : {1u, 5u, 60u}) {
+      nn.nearestK(&at, k, got);
+      EXPECT_EQ(got, bruteK(pts, removed, at, k)) << "k " << k << " at " << at.x << ", " << at.y;
+    }
+    const auto all = bruteK(pts, removed, at, pts.size());
+    const auto dist = [&](const P* p) { return std::hypot(p->x - at.x, p->y - at.y); };
+    const double r = (dist(all[3]) + dist(all[4])) / 2.0;  // about the 4 nearest, off the edge
+    nn.nearestR(&at, r, got);
+    std::vector<const P*> want;
+    for (auto* p : all)
+      if (dist(p) <= r) want.push_back(p);
+    EXPECT_EQ(got, want) << "radius " << r;
+  }
+}
+
 TEST(GridNearestNeighbors, PointsTooSpreadForTheBucketArrayStillGetExactAnswers) {
   // 1 cm buckets over points 2 km apart would need 4e10 buckets: past the dense array's limit
   // (2^20), every query is a linear scan, with the same answers (and the points before the
@@ -123,7 +156,8 @@ TEST(GridNearestNeighbors, PointsTooSpreadForTheBucketArrayStillGetExactAnswers)
       nn.nearestK(&q, 10, got);
       const auto want = bruteK(prefix, none, q, 10);
       ASSERT_EQ(got.size(), want.size());
-      for (std::size_t j = 0; j < want.size(); ++j) EXPECT_EQ(got[j] - pts.data(), want[j] - prefix.data());
+      for (std::size_t j = 0; j < want.size(); ++j)
+        EXPECT_EQ(got[j] - pts.data(), want[j] - prefix.data());
     }
   }
   for (std::size_t i = 0; i < pts.size(); i += 4) {
