@@ -4,6 +4,7 @@ ctxsar_library(context
   SOURCES
     snapshot.cpp
     snapshot_json.cpp
+    json_text.cpp
     schema.cpp
     prolog/foreign.cpp
     prolog/prolog_runtime.cpp

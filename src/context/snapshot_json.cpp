@@ -1,4 +1,5 @@
 #include <ctxsar/context/context_source.hpp>
+#include <ctxsar/context/json_text.hpp>
 #include <ctxsar/context/snapshot_json.hpp>
 #include <ctxsar/core/error.hpp>
 
@@ -6,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -345,44 +347,186 @@ ContextSnapshot loadSnapshotFile(const std::filesystem::path& file, const MapLoa
   return parseSnapshot(text.str(), file.string(), base, loader);
 }
 
-std::string toJson(const ContextSnapshot& s) {
-  json j;
-  j["time"] = s.time_s;
-  j["map"] = s.map_path;
-  j["robot_pose"] = {s.robot_pose.x_m, s.robot_pose.y_m, s.robot_pose.yaw_rad};
-  if (!s.pose_history.empty()) {
-    auto& a = j["pose_history"] = json::array();
-    for (const auto& p : s.pose_history) a.push_back({p.time_s, p.pose.x_m, p.pose.y_m, p.pose.yaw_rad});
+namespace {
+
+namespace jt = json_text;
+
+/// Bit-for-bit equal samples write the same text (== would equate 0.0 and -0.0).
+template <typename Sample>
+bool sameBits(const Sample& a, const Sample& b) {
+  return std::memcmp(&a, &b, sizeof(Sample)) == 0;
+}
+static_assert(sizeof(PoseSample) == 4 * sizeof(double) &&
+                  sizeof(BatterySample) == 2 * sizeof(double),
+              "sameBits compares the samples' doubles and nothing else");
+
+void appendPoint(std::string& out, const Point2& p) {
+  out += '[';
+  jt::appendNumber(out, p.x_m);
+  out += ',';
+  jt::appendNumber(out, p.y_m);
+  out += ']';
+}
+
+/// `"key":[sample,...]`, each sample's text taken from `cache` (the samples written last time,
+/// in order) where it holds the same sample, else from `format`; `cache` then holds these.
+template <typename Sample, typename Format>
+void appendHistory(std::string& out, std::string_view key, const std::vector<Sample>& samples,
+                   std::vector<std::pair<Sample, std::string>>& cache, Format format) {
+  jt::appendKey(out, key);
+  out += '[';
+  std::vector<std::pair<Sample, std::string>> next;
+  next.reserve(samples.size());
+  std::size_t j = 0;  // the window slides: find where the new samples begin in the old ones
+  if (!samples.empty())
+    while (j < cache.size() && !sameBits(cache[j].first, samples.front())) ++j;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (k > 0) out += ',';
+    std::string text;
+    if (j < cache.size() && sameBits(cache[j].first, samples[k])) {
+      text = std::move(cache[j++].second);
+    } else {
+      format(text, samples[k]);
+    }
+    out += text;
+    next.emplace_back(samples[k], std::move(text));
   }
+  out += ']';
+  cache = std::move(next);
+}
+
+}  // namespace
+
+std::string toJson(const ContextSnapshot& s) { return SnapshotJsonWriter().write(s); }
+
+std::string SnapshotJsonWriter::write(const ContextSnapshot& s) {
+  std::string out;
+  append(out, s);
+  return out;
+}
+
+void SnapshotJsonWriter::append(std::string& out, const ContextSnapshot& s) {
+  // The keys in nlohmann::json's order (std::map: sorted), written only where toJson's tree had
+  // them; every value as dump() writes it (tests/unit/context/snapshot_json_test.cpp compares
+  // with a tree built and dumped).
+  out += '{';
   if (!s.battery.empty()) {
-    auto& a = j["battery"] = json::array();
-    for (const auto& b : s.battery) a.push_back({b.time_s, b.level});
+    appendHistory(out, "battery", s.battery, battery_, [](std::string& t, const BatterySample& b) {
+      t += '[';
+      jt::appendNumber(t, b.time_s);
+      t += ',';
+      jt::appendNumber(t, b.level);
+      t += ']';
+    });
+    out += ',';
+  } else {
+    battery_.clear();
   }
-  if (!s.stalls.empty()) {
-    auto& a = j["stalls"] = json::array();
-    for (const auto& st : s.stalls) a.push_back({st.from_s, st.to_s ? json(*st.to_s) : json(nullptr)});
+  if (!s.critical.empty()) {
+    jt::appendKey(out, "critical");
+    out += '[';
+    for (std::size_t i = 0; i < s.critical.size(); ++i) {
+      if (i > 0) out += ',';
+      appendPoint(out, s.critical[i]);
+    }
+    out += "],";
   }
-  if (!s.plan.empty()) {
-    auto& a = j["plan"] = json::array();
-    for (const auto& p : s.plan) a.push_back({p.x_m, p.y_m});
+  if (s.current_victim) {
+    jt::appendKey(out, "current_victim");
+    jt::appendNumber(out, *s.current_victim);
+    out += ',';
   }
   if (!s.detections.empty()) {
-    auto& a = j["detections"] = json::array();
-    for (const auto& d : s.detections) a.push_back({{"id", d.id}, {"pos", {d.pos.x_m, d.pos.y_m}}, {"z", d.z_m}});
+    jt::appendKey(out, "detections");
+    out += '[';
+    for (std::size_t i = 0; i < s.detections.size(); ++i) {
+      const Detection& d = s.detections[i];
+      if (i > 0) out += ',';
+      out += "{\"id\":";
+      jt::appendNumber(out, d.id);
+      out += ",\"pos\":";
+      appendPoint(out, d.pos);
+      out += ",\"z\":";
+      jt::appendNumber(out, d.z_m);
+      out += '}';
+    }
+    out += "],";
   }
-  if (s.current_victim) j["current_victim"] = *s.current_victim;
-  j["elevation"] = {{"small_ramp", s.elevation.small_ramp},
-                    {"big_ramp", s.elevation.big_ramp},
-                    {"hole_ahead", s.elevation.hole_ahead}};
-  if (!s.critical.empty()) {
-    auto& a = j["critical"] = json::array();
-    for (const auto& p : s.critical) a.push_back({p.x_m, p.y_m});
-  }
+  out += "\"elevation\":{\"big_ramp\":";
+  jt::appendBool(out, s.elevation.big_ramp);
+  out += ",\"hole_ahead\":";
+  jt::appendBool(out, s.elevation.hole_ahead);
+  out += ",\"small_ramp\":";
+  jt::appendBool(out, s.elevation.small_ramp);
+  out += "},";
   if (!s.frontiers.empty()) {
-    auto& a = j["frontiers"] = json::array();
-    for (const auto& f : s.frontiers) a.push_back({{"id", f.id}, {"pos", {f.pos.x_m, f.pos.y_m}}});
+    jt::appendKey(out, "frontiers");
+    out += '[';
+    for (std::size_t i = 0; i < s.frontiers.size(); ++i) {
+      if (i > 0) out += ',';
+      out += "{\"id\":";
+      jt::appendNumber(out, s.frontiers[i].id);
+      out += ",\"pos\":";
+      appendPoint(out, s.frontiers[i].pos);
+      out += '}';
+    }
+    out += "],";
   }
-  return j.dump();
+  jt::appendKey(out, "map");
+  jt::appendString(out, s.map_path);
+  out += ',';
+  if (!s.plan.empty()) {
+    jt::appendKey(out, "plan");
+    out += '[';
+    for (std::size_t i = 0; i < s.plan.size(); ++i) {
+      if (i > 0) out += ',';
+      appendPoint(out, s.plan[i]);
+    }
+    out += "],";
+  }
+  if (!s.pose_history.empty()) {
+    appendHistory(out, "pose_history", s.pose_history, poses_,
+                  [](std::string& t, const PoseSample& p) {
+                    t += '[';
+                    jt::appendNumber(t, p.time_s);
+                    t += ',';
+                    jt::appendNumber(t, p.pose.x_m);
+                    t += ',';
+                    jt::appendNumber(t, p.pose.y_m);
+                    t += ',';
+                    jt::appendNumber(t, p.pose.yaw_rad);
+                    t += ']';
+                  });
+    out += ',';
+  } else {
+    poses_.clear();
+  }
+  out += "\"robot_pose\":[";
+  jt::appendNumber(out, s.robot_pose.x_m);
+  out += ',';
+  jt::appendNumber(out, s.robot_pose.y_m);
+  out += ',';
+  jt::appendNumber(out, s.robot_pose.yaw_rad);
+  out += "],";
+  if (!s.stalls.empty()) {
+    jt::appendKey(out, "stalls");
+    out += '[';
+    for (std::size_t i = 0; i < s.stalls.size(); ++i) {
+      if (i > 0) out += ',';
+      out += '[';
+      jt::appendNumber(out, s.stalls[i].from_s);
+      out += ',';
+      if (s.stalls[i].to_s)
+        jt::appendNumber(out, *s.stalls[i].to_s);
+      else
+        out += "null";
+      out += ']';
+    }
+    out += "],";
+  }
+  out += "\"time\":";
+  jt::appendNumber(out, s.time_s);
+  out += '}';
 }
 
 JsonContextSource::JsonContextSource(const std::filesystem::path& file, const MapLoader& loader)

@@ -1,3 +1,4 @@
+#include <ctxsar/context/json_text.hpp>
 #include <ctxsar/context/reasoner.hpp>
 #include <ctxsar/context/snapshot_json.hpp>
 #include <ctxsar/core/error.hpp>
@@ -72,34 +73,66 @@ std::string fateName(sim::Fate f) {
   return "unknown";
 }
 
-json decisionJson(const context::Decisions& ds, const context::Decision& d) {
+namespace jt = context::json_text;
+
+/// One decision's object without its closing brace, keys in ordered_json's insertion order as
+/// the tree that `rules eval --json` dumps: value, numeric, unit (if any), rule, module.
+void appendDecisionFields(std::string& out, const context::Decisions& ds,
+                          const context::Decision& d) {
   const auto& v = ds.value(d);
-  json j;
-  j["value"] = v.symbol;
-  j["numeric"] = v.numeric ? json(*v.numeric) : json(nullptr);
-  if (!v.unit.empty()) j["unit"] = v.unit;
-  j["rule"] = ds.ruleOf(d);
-  j["module"] = ds.spec(d).module;
-  return j;
+  out += "{\"value\":";
+  jt::appendString(out, v.symbol);
+  out += ",\"numeric\":";
+  if (v.numeric)
+    jt::appendNumber(out, *v.numeric);
+  else
+    out += "null";
+  if (!v.unit.empty()) {
+    out += ",\"unit\":";
+    jt::appendString(out, v.unit);
+  }
+  out += ",\"rule\":";
+  jt::appendString(out, ds.ruleOf(d));
+  out += ",\"module\":";
+  jt::appendString(out, ds.spec(d).module);
 }
 
-json decisionsJson(const context::Decisions& ds) {
-  json out = json::object();  // schema order, as `rules eval --json`
-  for (const auto& d : ds.params) out[ds.spec(d).name] = decisionJson(ds, d);
+/// The decisions object of a cycle record: the per-cycle parameters in schema order, then each
+/// per-frontier parameter with its default and the decision for every frontier. Written
+/// directly, byte for byte as the ordered_json tree it replaces dumped (that tree cost a
+/// quarter of the logging).
+void appendDecisions(std::string& out, const context::Decisions& ds) {
+  out += '{';
+  bool first = true;
+  const auto key = [&](const std::string& name) {
+    if (!first) out += ',';
+    first = false;
+    jt::appendKey(out, name);
+  };
+  for (const auto& d : ds.params) {
+    key(ds.spec(d).name);
+    appendDecisionFields(out, ds, d);
+    out += '}';
+  }
   for (int p : ds.schema->frontierParams()) {
     const auto& spec = ds.schema->at(p);
-    json j = decisionJson(ds, context::Decision{p, spec.default_index, 0, {}});
-    j["frontiers"] = json::array();
+    key(spec.name);
+    appendDecisionFields(out, ds, context::Decision{p, spec.default_index, 0, {}});
+    out += ",\"frontiers\":[";
+    bool first_frontier = true;
     for (const auto& f : ds.frontiers)
       for (const auto& d : f.decisions)
         if (d.param == p) {
-          json fj = decisionJson(ds, d);
-          fj["id"] = f.frontier_id;
-          j["frontiers"].push_back(fj);
+          if (!first_frontier) out += ',';
+          first_frontier = false;
+          appendDecisionFields(out, ds, d);
+          out += ",\"id\":";
+          jt::appendNumber(out, f.frontier_id);
+          out += '}';
         }
-    out[spec.name] = j;
+    out += "]}";
   }
-  return out;
+  out += '}';
 }
 
 /// Appends to decisions.jsonl the per-cycle parameters whose value changed from `before` to
@@ -160,12 +193,17 @@ bool sameNav(const robot::NavigatorParams& a, const robot::NavigatorParams& b) {
 
 std::string cycleRecordJson(const context::ContextSnapshot& snapshot,
                             const context::Decisions& decisions) {
-  // toJson gives compact JSON: spliced in as it is, not parsed and dumped again (the same
-  // bytes; the parse cost as much as the rest of the logging).
+  context::SnapshotJsonWriter writer;
+  return cycleRecordJson(snapshot, decisions, writer);
+}
+
+std::string cycleRecordJson(const context::ContextSnapshot& snapshot,
+                            const context::Decisions& decisions,
+                            context::SnapshotJsonWriter& writer) {
   std::string line = "{\"snapshot\":";
-  line += context::toJson(snapshot);
+  writer.append(line, snapshot);
   line += ",\"decisions\":";
-  line += decisionsJson(decisions).dump();
+  appendDecisions(line, decisions);
   line += '}';
   return line;
 }
@@ -708,6 +746,7 @@ MissionSummary Mission::run() {
   m.ran = true;
   const auto wall_start = std::chrono::steady_clock::now();
   std::ofstream jsonl, changes;
+  context::SnapshotJsonWriter snapshot_writer;  // used where jsonl is written
   if (!m.opt.out_dir.empty()) {
     std::error_code ec;
     fs::create_directories(m.opt.out_dir, ec);
@@ -754,7 +793,7 @@ MissionSummary Mission::run() {
     if (!r.ok) ++sum.failed_cycles;
     ScopedTimer logging_timer(logging_s);
     if (jsonl.is_open())
-      jsonl << cycleRecordJson(*snap, r.decisions) << std::endl;  // flushed per line
+      jsonl << cycleRecordJson(*snap, r.decisions, snapshot_writer) << std::endl;  // flushed
     sum.parameter_changes += logChanges(changes_out, before, r.decisions, r.ok, r.error);
     logging_timer.stop();
     return CycleRecord{snap, r.decisions, r.ok, r.error, {}, {}};

@@ -9,6 +9,8 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace ctxsar::context {
 
@@ -30,7 +32,23 @@ ContextSnapshot parseSnapshot(std::string_view json_text, std::string_view sourc
 /// Reads a snapshot file (relative `map` against the file's folder).
 ContextSnapshot loadSnapshotFile(const std::filesystem::path& file, const MapLoader& loader);
 
-/// Writes a snapshot as one line of JSON (map_path written as held).
+/// Writes a snapshot as one line of JSON (map_path written as held): nlohmann::json's compact
+/// dump of the snapshot object, keys in its (sorted) order, byte for byte.
 std::string toJson(const ContextSnapshot& snapshot);
+
+/// Writes snapshots exactly as toJson() does, remembering the text of the history samples it
+/// wrote last: a mission's consecutive snapshots share most of their pose and battery histories
+/// (windows that slide by a sample a cycle), so a sample is formatted once rather than once per
+/// cycle it stays in the window. Not thread-safe; one writer per stream of snapshots.
+class SnapshotJsonWriter {
+ public:
+  std::string write(const ContextSnapshot& snapshot);
+  /// Appends the JSON of `snapshot` to `out`.
+  void append(std::string& out, const ContextSnapshot& snapshot);
+
+ private:
+  std::vector<std::pair<PoseSample, std::string>> poses_;
+  std::vector<std::pair<BatterySample, std::string>> battery_;
+};
 
 }  // namespace ctxsar::context

@@ -24,7 +24,8 @@
 
 namespace ctxsar::context {
 class Reasoner;
-}
+class SnapshotJsonWriter;
+}  // namespace ctxsar::context
 
 namespace ctxsar::mission {
 
@@ -213,5 +214,10 @@ class Mission {
 /// of `ctxsar rules eval --json`.
 std::string cycleRecordJson(const context::ContextSnapshot& snapshot,
                             const context::Decisions& decisions);
+/// The same line, through a writer that keeps the text of the history samples it wrote before
+/// (one writer per snapshots.jsonl; context::SnapshotJsonWriter).
+std::string cycleRecordJson(const context::ContextSnapshot& snapshot,
+                            const context::Decisions& decisions,
+                            context::SnapshotJsonWriter& writer);
 
 }  // namespace ctxsar::mission

@@ -5,3 +5,4 @@ ctxsar_test(context_hardcoded_equivalence_test SOURCES hardcoded_equivalence_tes
 target_include_directories(context_hardcoded_equivalence_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 ctxsar_test(context_replay_test SOURCES replay_test.cpp LINKS ctxsar::context nlohmann_json::nlohmann_json)
 ctxsar_test(context_bad_rules_test SOURCES bad_rules_test.cpp LINKS ctxsar::context)
+ctxsar_test(context_json_text_test SOURCES json_text_test.cpp LINKS ctxsar::context nlohmann_json::nlohmann_json)
