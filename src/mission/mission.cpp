@@ -343,11 +343,30 @@ struct Mission::Impl {
             sim->battery(), sim->stalled(), sim->stalls().size(), sim->distanceTravelled(),
             sim->alive(), sim->inComm()};
   }
-  robot::Waypoint toEstimate(double x, double y) const {
-    const robot::Pose2D in_robot = robot::compose(robot::inverse(sim->truePose()), {x, y, 0.0});
-    const robot::Pose2D p = robot::compose(pose, in_robot);
-    return {p.x_m, p.y_m};
-  }
+  /// Re-expresses points of the simulator's (true) frame in the robot's estimated frame:
+  /// compose(pose, compose(inverse(truth), point)), with the sines and cosines of both
+  /// compositions computed once for all the points of a step rather than for each (the same
+  /// expressions, hence the same values bit for bit; they were 1 % of a mission).
+  class ToEstimate {
+   public:
+    ToEstimate(const robot::Pose2D& truth, const robot::Pose2D& estimate)
+        : inv_(robot::inverse(truth)),
+          est_(estimate),
+          c_inv_(std::cos(inv_.yaw_rad)),
+          s_inv_(std::sin(inv_.yaw_rad)),
+          c_est_(std::cos(est_.yaw_rad)),
+          s_est_(std::sin(est_.yaw_rad)) {}
+    robot::Waypoint operator()(double x, double y) const {
+      const double rx = inv_.x_m + c_inv_ * x - s_inv_ * y;  // compose(inverse(truth), point)
+      const double ry = inv_.y_m + s_inv_ * x + c_inv_ * y;
+      return {est_.x_m + c_est_ * rx - s_est_ * ry, est_.y_m + s_est_ * rx + c_est_ * ry};
+    }
+
+   private:
+    robot::Pose2D inv_, est_;
+    double c_inv_, s_inv_, c_est_, s_est_;
+  };
+  ToEstimate toEstimate() const { return ToEstimate(sim->truePose(), pose); }
 };
 
 void Mission::Impl::load() {
@@ -478,6 +497,7 @@ void Mission::Impl::perceive(const sim::StepOutput& out) {
   // The simulator hands the tilted sweep and detections in its own (true) frame; re-express
   // them through the sensor's frame in the robot's estimated frame, as a robot would.
   robot::TiltedScanCloud cloud;
+  const ToEstimate toEstimate = this->toEstimate();
   const robot::Waypoint o = toEstimate(out.tilted.sensor_origin.x_m, out.tilted.sensor_origin.y_m);
   cloud.sensor_origin = {o.x_m, o.y_m, out.tilted.sensor_origin.z_m};
   cloud.hits.reserve(out.tilted.hits.size());
