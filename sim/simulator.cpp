@@ -415,15 +415,28 @@ struct Simulator::Impl {
         const double t_end = t_lim + 2.0 * res;
         const double hm = ground_max_m[idx];
         if (t_end < max_m && (!use_ground || (z0 + t_in * tan_e > hm && z0 + t_end * tan_e > hm))) {
-          bool moved = false;
-          while (true) {
-            const double t_next = std::min(tmx, tmy);
-            if (t_next >= t_lim) break;
-            moved = true;
-            t_in = t_next;
-            step();
+          // The plain loop steps, in increasing t, every x-crossing and every y-crossing below
+          // t_lim, and leaves t_in at the last of them. The two sequences of additions do not
+          // depend on each other, so they are run one after the other: the same values, without
+          // the plain loop's hard-to-predict choice between them at every cell.
+          double last_x = -kInf, last_y = -kInf;
+          int nx = 0, ny = 0;
+          while (tmx < t_lim) {
+            last_x = tmx;
+            tmx += tdx;
+            ++nx;
           }
-          if (moved) continue;  // test the cell the skip ended in
+          while (tmy < t_lim) {
+            last_y = tmy;
+            tmy += tdy;
+            ++ny;
+          }
+          if (nx + ny > 0) {
+            ix += sx * nx;
+            iy += sy * ny;
+            t_in = std::max(last_x, last_y);
+            continue;  // test the cell the skip ended in
+          }
         }
       }
       t_in = t_out;
