@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -360,12 +361,29 @@ static_assert(sizeof(PoseSample) == 4 * sizeof(double) &&
                   sizeof(BatterySample) == 2 * sizeof(double),
               "sameBits compares the samples' doubles and nothing else");
 
-void appendPoint(std::string& out, const Point2& p) {
+/// `[v0,v1,...]`: a fixed tuple of numbers (a point, a pose, a sample).
+void appendNumbers(std::string& out, std::initializer_list<double> values) {
   out += '[';
-  jt::appendNumber(out, p.x_m);
-  out += ',';
-  jt::appendNumber(out, p.y_m);
+  for (const double* v = values.begin(); v != values.end(); ++v) {
+    if (v != values.begin()) out += ',';
+    jt::appendNumber(out, *v);
+  }
   out += ']';
+}
+
+void appendPoint(std::string& out, const Point2& p) { appendNumbers(out, {p.x_m, p.y_m}); }
+
+/// `"key":[item,...],` with each item written by `write(out, item)`.
+template <typename T, typename Write>
+void appendArray(std::string& out, std::string_view key, const std::vector<T>& items,
+                 Write write) {
+  jt::appendKey(out, key);
+  out += '[';
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += ',';
+    write(out, items[i]);
+  }
+  out += "],";
 }
 
 /// `"key":[sample,...]`, each sample's text taken from `cache` (the samples written last time,
@@ -407,50 +425,33 @@ std::string SnapshotJsonWriter::write(const ContextSnapshot& s) {
 
 void SnapshotJsonWriter::append(std::string& out, const ContextSnapshot& s) {
   // The keys in nlohmann::json's order (std::map: sorted), written only where toJson's tree had
-  // them; every value as dump() writes it (tests/unit/context/snapshot_json_test.cpp compares
-  // with a tree built and dumped).
+  // them; every value as dump() writes it (tests/unit/context/json_text_test.cpp compares with
+  // the tree built and dumped).
   out += '{';
   if (!s.battery.empty()) {
     appendHistory(out, "battery", s.battery, battery_, [](std::string& t, const BatterySample& b) {
-      t += '[';
-      jt::appendNumber(t, b.time_s);
-      t += ',';
-      jt::appendNumber(t, b.level);
-      t += ']';
+      appendNumbers(t, {b.time_s, b.level});
     });
     out += ',';
   } else {
     battery_.clear();
   }
-  if (!s.critical.empty()) {
-    jt::appendKey(out, "critical");
-    out += '[';
-    for (std::size_t i = 0; i < s.critical.size(); ++i) {
-      if (i > 0) out += ',';
-      appendPoint(out, s.critical[i]);
-    }
-    out += "],";
-  }
+  if (!s.critical.empty()) appendArray(out, "critical", s.critical, appendPoint);
   if (s.current_victim) {
     jt::appendKey(out, "current_victim");
     jt::appendNumber(out, *s.current_victim);
     out += ',';
   }
   if (!s.detections.empty()) {
-    jt::appendKey(out, "detections");
-    out += '[';
-    for (std::size_t i = 0; i < s.detections.size(); ++i) {
-      const Detection& d = s.detections[i];
-      if (i > 0) out += ',';
-      out += "{\"id\":";
-      jt::appendNumber(out, d.id);
-      out += ",\"pos\":";
-      appendPoint(out, d.pos);
-      out += ",\"z\":";
-      jt::appendNumber(out, d.z_m);
-      out += '}';
-    }
-    out += "],";
+    appendArray(out, "detections", s.detections, [](std::string& o, const Detection& d) {
+      o += "{\"id\":";
+      jt::appendNumber(o, d.id);
+      o += ",\"pos\":";
+      appendPoint(o, d.pos);
+      o += ",\"z\":";
+      jt::appendNumber(o, d.z_m);
+      o += '}';
+    });
   }
   out += "\"elevation\":{\"big_ramp\":";
   jt::appendBool(out, s.elevation.big_ramp);
@@ -460,71 +461,43 @@ void SnapshotJsonWriter::append(std::string& out, const ContextSnapshot& s) {
   jt::appendBool(out, s.elevation.small_ramp);
   out += "},";
   if (!s.frontiers.empty()) {
-    jt::appendKey(out, "frontiers");
-    out += '[';
-    for (std::size_t i = 0; i < s.frontiers.size(); ++i) {
-      if (i > 0) out += ',';
-      out += "{\"id\":";
-      jt::appendNumber(out, s.frontiers[i].id);
-      out += ",\"pos\":";
-      appendPoint(out, s.frontiers[i].pos);
-      out += '}';
-    }
-    out += "],";
+    appendArray(out, "frontiers", s.frontiers, [](std::string& o, const FrontierInfo& f) {
+      o += "{\"id\":";
+      jt::appendNumber(o, f.id);
+      o += ",\"pos\":";
+      appendPoint(o, f.pos);
+      o += '}';
+    });
   }
   jt::appendKey(out, "map");
   jt::appendString(out, s.map_path);
   out += ',';
-  if (!s.plan.empty()) {
-    jt::appendKey(out, "plan");
-    out += '[';
-    for (std::size_t i = 0; i < s.plan.size(); ++i) {
-      if (i > 0) out += ',';
-      appendPoint(out, s.plan[i]);
-    }
-    out += "],";
-  }
+  if (!s.plan.empty()) appendArray(out, "plan", s.plan, appendPoint);
   if (!s.pose_history.empty()) {
     appendHistory(out, "pose_history", s.pose_history, poses_,
                   [](std::string& t, const PoseSample& p) {
-                    t += '[';
-                    jt::appendNumber(t, p.time_s);
-                    t += ',';
-                    jt::appendNumber(t, p.pose.x_m);
-                    t += ',';
-                    jt::appendNumber(t, p.pose.y_m);
-                    t += ',';
-                    jt::appendNumber(t, p.pose.yaw_rad);
-                    t += ']';
+                    appendNumbers(t, {p.time_s, p.pose.x_m, p.pose.y_m, p.pose.yaw_rad});
                   });
     out += ',';
   } else {
     poses_.clear();
   }
-  out += "\"robot_pose\":[";
-  jt::appendNumber(out, s.robot_pose.x_m);
+  jt::appendKey(out, "robot_pose");
+  appendNumbers(out, {s.robot_pose.x_m, s.robot_pose.y_m, s.robot_pose.yaw_rad});
   out += ',';
-  jt::appendNumber(out, s.robot_pose.y_m);
-  out += ',';
-  jt::appendNumber(out, s.robot_pose.yaw_rad);
-  out += "],";
   if (!s.stalls.empty()) {
-    jt::appendKey(out, "stalls");
-    out += '[';
-    for (std::size_t i = 0; i < s.stalls.size(); ++i) {
-      if (i > 0) out += ',';
-      out += '[';
-      jt::appendNumber(out, s.stalls[i].from_s);
-      out += ',';
-      if (s.stalls[i].to_s)
-        jt::appendNumber(out, *s.stalls[i].to_s);
+    appendArray(out, "stalls", s.stalls, [](std::string& o, const StallInterval& st) {
+      o += '[';
+      jt::appendNumber(o, st.from_s);
+      o += ',';
+      if (st.to_s)
+        jt::appendNumber(o, *st.to_s);
       else
-        out += "null";
-      out += ']';
-    }
-    out += "],";
+        o += "null";
+      o += ']';
+    });
   }
-  out += "\"time\":";
+  jt::appendKey(out, "time");
   jt::appendNumber(out, s.time_s);
   out += '}';
 }
