@@ -212,8 +212,9 @@ const OmplPlannerOptions& Navigator::setupOptions() const {
 }
 
 bool Navigator::nearStallObstacle(double x_m, double y_m) const {
-  // Squared distances settle all but the points within a nanometre of the radius (the same
-  // answer as std::hypot alone, which was half the cost of checking a path).
+  // Squared distances settle all but the points within a nanometre of the radius: the same
+  // answer as std::hypot alone, which was half the cost of path checks in the 300 s seed-1
+  // mission.
   const double r = options_.stall_obstacle_radius_m;
   const double outside2 = (r + 1e-9) * (r + 1e-9);
   for (const auto& o : stall_obstacles_) {

@@ -128,8 +128,8 @@ struct Requirement {
 
  private:
   /// An end of clearance c: its term c + max(0, d - release_m) is >= inflated_m once d >=
-  /// release_m + (inflated_m - c). Beyond that plus 2 nm (d^2 and hypot agree far better, and
-  /// the term's own roundings are ~1e-16 m), the term is surely >= inflated_m.
+  /// release_m + (inflated_m - c). Beyond that plus 2 nm the term is surely >= inflated_m: d^2
+  /// and hypot, and the term's own roundings, agree to ~1e-14 m at these coordinates.
   double farSquared(double c) const {
     if (c >= inflated_m) return 0.0;  // the term is >= c >= inflated_m everywhere (d^2 > 0)
     if (!(c < inflated_m)) return std::numeric_limits<double>::infinity();  // NaN: never skip
