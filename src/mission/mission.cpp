@@ -99,8 +99,8 @@ void appendDecisionFields(std::string& out, const context::Decisions& ds,
 
 /// The decisions object of a cycle record: the per-cycle parameters in schema order, then each
 /// per-frontier parameter with its default and the decision for every frontier. Written
-/// directly, byte for byte as the ordered_json tree it replaces dumped (that tree cost a
-/// quarter of the logging).
+/// directly, byte for byte as the ordered_json tree it replaces dumped (building and dumping
+/// that tree was about half of a cycle record's cost).
 void appendDecisions(std::string& out, const context::Decisions& ds) {
   out += '{';
   bool first = true;

@@ -2,7 +2,8 @@
 /// @file
 /// Writing JSON text directly, byte for byte as nlohmann::json's dump() writes the same values:
 /// the snapshot lines and decision records are written field by field instead of being built as
-/// a tree and then dumped (the tree cost two thirds of the logging; docs/performance.md).
+/// a tree and then dumped (building and dumping the trees took nine tenths of the cycle
+/// records' instructions; docs/performance.md, "Five more exact cuts").
 
 #include <cstdint>
 #include <string>
