@@ -490,10 +490,7 @@ void SnapshotJsonWriter::append(std::string& out, const ContextSnapshot& s) {
       o += '[';
       jt::appendNumber(o, st.from_s);
       o += ',';
-      if (st.to_s)
-        jt::appendNumber(o, *st.to_s);
-      else
-        o += "null";
+      jt::appendNumber(o, st.to_s);  // null while the stall lasts
       o += ']';
     });
   }

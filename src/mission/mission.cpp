@@ -83,10 +83,7 @@ void appendDecisionFields(std::string& out, const context::Decisions& ds,
   out += "{\"value\":";
   jt::appendString(out, v.symbol);
   out += ",\"numeric\":";
-  if (v.numeric)
-    jt::appendNumber(out, *v.numeric);
-  else
-    out += "null";
+  jt::appendNumber(out, v.numeric);
   if (!v.unit.empty()) {
     out += ",\"unit\":";
     jt::appendString(out, v.unit);

@@ -6,6 +6,7 @@
 /// records' instructions; docs/performance.md, "Five more exact cuts").
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -18,6 +19,13 @@ void appendNumber(std::string& out, double value);
 void appendNumber(std::string& out, std::int64_t value);
 inline void appendNumber(std::string& out, int value) {
   appendNumber(out, static_cast<std::int64_t>(value));
+}
+/// An optional number: the number, or null when it is empty.
+inline void appendNumber(std::string& out, const std::optional<double>& value) {
+  if (value)
+    appendNumber(out, *value);
+  else
+    out += "null";
 }
 /// A string, quoted and escaped as dump() does it (UTF-8 kept; invalid UTF-8 throws
 /// nlohmann's type_error, as dump() would).
