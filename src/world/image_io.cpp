@@ -162,6 +162,16 @@ RawImage readImage(const std::filesystem::path& file) {
     pnm_maxval = h.maxval;
   } else if (bytes[0] == 'B' && bytes[1] == 'M') {
     checkBmpLength(file, bytes);
+  } else {
+    // PNG is the one other format a map may use (docs/maps.md). stb_image would also take
+    // TGA, PSD, GIF, HDR, PIC and JPEG, and some of them (TGA: no magic number at all) let a
+    // few bytes that only declare a large image cost seconds and a gigabyte of zeros (the
+    // fuzzer found one); they are refused here, by their first bytes.
+    static constexpr std::uint8_t kPngMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (bytes.size() < sizeof kPngMagic ||
+        std::memcmp(bytes.data(), kPngMagic, sizeof kPngMagic) != 0)
+      fail(file, "not a readable image: binary PGM/PPM, PNG or BMP expected (the file starts "
+                 "with none of their signatures)");
   }
 
   int w = 0, h = 0, channels = 0;

@@ -218,6 +218,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadMap{"syntax_error.yaml", 3, "YAML syntax error"},
                       BadMap{"does_not_exist.yaml", 0, "does not exist"},
                       BadMap{"not_an_image.yaml", 0, "not a readable image", true},
+                      // 22 bytes of TGA declaring 4000 x 4000 pixels: refused by its first
+                      // bytes, not decoded into 48 MB of zeros
+                      BadMap{"huge_tga.yaml", 0, "PGM/PPM, PNG or BMP expected", true},
                       BadMap{"truncated.yaml", 0, "truncated PNM", true},
                       BadMap{"ascii.yaml", 0, "P2 is not supported", true},
                       BadMap{"huge.yaml", 0, "30000 x 30000", true}),
