@@ -121,8 +121,16 @@ void checkBmpLength(const std::filesystem::path& file, const std::vector<std::ui
   }
   h = std::llabs(h);
   checkSize(file, w, h);
-  const bool uncompressed = compression == 0 || compression == 3 || compression == 6;
-  if (!uncompressed || bpp == 0) return;
+  // stb_image decodes BI_RGB (0) and BI_BITFIELDS (3). It refuses the other values it knows,
+  // but reads the field as a signed int, so a "compression" of 0x80000000 or more passes its
+  // `>= 4` test and is decoded as uncompressed pixels (the fuzzer found one that declared
+  // 11011 x 4098 pixels in 100 bytes). Anything but 0 and 3 is refused here.
+  if (compression != 0 && compression != 3) {
+    fail(file, "BMP compression " + std::to_string(compression) +
+                   " is not supported; save the map uncompressed (BI_RGB or BI_BITFIELDS), "
+                   "or as PNG or PGM");
+  }
+  if (bpp == 0) fail(file, "BMP header: 0 bits per pixel");
   const long long stride = (w * bpp + 31) / 32 * 4;
   const long long expected = static_cast<long long>(offset) + stride * h;
   if (static_cast<long long>(b.size()) < expected) {

@@ -221,6 +221,9 @@ INSTANTIATE_TEST_SUITE_P(
                       // 22 bytes of TGA declaring 4000 x 4000 pixels: refused by its first
                       // bytes, not decoded into 48 MB of zeros
                       BadMap{"huge_tga.yaml", 0, "PGM/PPM, PNG or BMP expected", true},
+                      // 100 bytes of BMP declaring 11011 x 4098 pixels with a compression
+                      // field of 0xff000000, which stb_image decodes as uncompressed zeros
+                      BadMap{"bmp_bad_compression.yaml", 0, "BMP compression 4278190080", true},
                       BadMap{"truncated.yaml", 0, "truncated PNM", true},
                       BadMap{"ascii.yaml", 0, "P2 is not supported", true},
                       BadMap{"huge.yaml", 0, "30000 x 30000", true}),
