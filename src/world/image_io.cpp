@@ -139,6 +139,31 @@ void checkBmpLength(const std::filesystem::path& file, const std::vector<std::ui
   }
 }
 
+std::uint32_t be32(const std::vector<std::uint8_t>& b, std::size_t at) {
+  return (static_cast<std::uint32_t>(b[at]) << 24) | (b[at + 1] << 16) | (b[at + 2] << 8) |
+         b[at + 3];
+}
+
+/// stb_image grows its IDAT buffer to a chunk's declared length before reading the chunk, so
+/// a few bytes declaring a 1.4 GB chunk cost a 1.4 GB allocation (the fuzzer found one). Every
+/// chunk up to IEND must fit in the file: length, type, data and CRC.
+void checkPngChunks(const std::filesystem::path& file, const std::vector<std::uint8_t>& b) {
+  std::size_t at = 8;  // after the signature
+  while (at + 8 <= b.size()) {
+    const std::uint32_t length = be32(b, at);
+    const std::string type(reinterpret_cast<const char*>(&b[at + 4]), 4);
+    const std::size_t left = b.size() - at;
+    if (length > left || left - length < 12) {
+      fail(file, "truncated PNG: chunk '" + type + "' at byte " + std::to_string(at) +
+                     " declares " + std::to_string(length) + " bytes of data, the file has " +
+                     std::to_string(left < 12 ? 0 : left - 12) + " left");
+    }
+    if (type == "IEND") return;
+    at += 12 + static_cast<std::size_t>(length);
+  }
+  fail(file, "truncated PNG: the file ends before its IEND chunk");
+}
+
 struct StbFree {
   void operator()(void* p) const { stbi_image_free(p); }
 };
@@ -180,6 +205,7 @@ RawImage readImage(const std::filesystem::path& file) {
         std::memcmp(bytes.data(), kPngMagic, sizeof kPngMagic) != 0)
       fail(file, "not a readable image: binary PGM/PPM, PNG or BMP expected (the file starts "
                  "with none of their signatures)");
+    checkPngChunks(file, bytes);
   }
 
   int w = 0, h = 0, channels = 0;
@@ -195,7 +221,6 @@ RawImage readImage(const std::filesystem::path& file) {
   img.height = h;
   img.channels = channels;
   const std::size_t count = static_cast<std::size_t>(w) * h * channels;
-  img.pixels.resize(count);
   int rw = 0, rh = 0, rc = 0;
   if (pnm_maxval > 255) {
     // 16-bit PNM: scale by its own maxval (stb_image would only drop the low byte).
@@ -206,6 +231,7 @@ RawImage readImage(const std::filesystem::path& file) {
       fail(file, std::string("cannot decode the image") +
                      (why ? std::string(": ") + why : std::string()));
     }
+    img.pixels.resize(count);  // only now: a header may declare far more pixels than it holds
     for (std::size_t i = 0; i < count; ++i) {
       const double v = std::min<double>(data.get()[i], static_cast<double>(pnm_maxval));
       img.pixels[i] =
@@ -220,6 +246,7 @@ RawImage readImage(const std::filesystem::path& file) {
     fail(file,
          std::string("cannot decode the image") + (why ? std::string(": ") + why : std::string()));
   }
+  img.pixels.resize(count);  // only now: a header may declare far more pixels than it holds
   if (pnm_maxval == 255) {
     std::memcpy(img.pixels.data(), data.get(), count);
   } else {

@@ -224,6 +224,10 @@ INSTANTIATE_TEST_SUITE_P(
                       // 100 bytes of BMP declaring 11011 x 4098 pixels with a compression
                       // field of 0xff000000, which stb_image decodes as uncompressed zeros
                       BadMap{"bmp_bad_compression.yaml", 0, "BMP compression 4278190080", true},
+                      // 73 bytes of PNG whose IDAT chunk declares 1.4 GB of data
+                      BadMap{"png_huge_chunk.yaml", 0,
+                             "truncated PNG: chunk 'IDAT' at byte 33 declares 1392508944 bytes",
+                             true},
                       BadMap{"truncated.yaml", 0, "truncated PNM", true},
                       BadMap{"ascii.yaml", 0, "P2 is not supported", true},
                       BadMap{"huge.yaml", 0, "30000 x 30000", true}),
