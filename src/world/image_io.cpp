@@ -124,7 +124,7 @@ void checkBmpLength(const std::filesystem::path& file, const std::vector<std::ui
   // stb_image decodes BI_RGB (0) and BI_BITFIELDS (3). It refuses the other values it knows,
   // but reads the field as a signed int, so a "compression" of 0x80000000 or more passes its
   // `>= 4` test and is decoded as uncompressed pixels (the fuzzer found one that declared
-  // 11011 x 4098 pixels in 100 bytes). Anything but 0 and 3 is refused here.
+  // 11011 x 4098 pixels in 98 bytes). Anything but 0 and 3 is refused here.
   if (compression != 0 && compression != 3) {
     fail(file, "BMP compression " + std::to_string(compression) +
                    " is not supported; save the map uncompressed (BI_RGB or BI_BITFIELDS), "
