@@ -97,6 +97,11 @@ write("ascii.pgm", "P2\n2 1\n255\n0 254\n")
 write("ascii.yaml", nav2("ascii.pgm"))
 write("huge.pgm", b"P5\n30000 30000\n255\n" + bytes(16))
 write("huge.yaml", nav2("huge.pgm"))
+ALPHA = png([[(254, 255), (254, 0), (0, 0), (0, 255)]], 4)
+write("png_no_iend.png", ALPHA[:-12])  # the IEND chunk cut off
+write("png_no_iend.yaml", nav2("png_no_iend.png"))
+write("png_cut_idat.png", ALPHA[:-16])  # the IDAT chunk's CRC and IEND cut off
+write("png_cut_idat.yaml", nav2("png_cut_idat.png"))
 
 # ---- a priori maps on tiny.pgm ----
 MOB = [[254, 127, 0, 205],
