@@ -342,18 +342,34 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
     const auto escape = static_cast<std::uint32_t>(std::ceil((reach + 1.0) * kStraight));
     const auto start = static_cast<std::uint32_t>((sy - by0) * lw + (sx - bx0));
     const auto uw = static_cast<std::uint32_t>(lw);
-    for (auto& b : buckets_) b.clear();
+    // Dial's buckets: bucket k holds fill[k] entries; buckets_[k].size() is only its capacity,
+    // grown before a step can need more, so a push is a store through a pointer.
+    std::array<std::size_t, kBuckets> fill{};
+    if (buckets_[0].empty()) buckets_[0].resize(1);
     dist[start] = 0;
-    buckets_[0].push_back(start);
+    buckets_[0][0] = start;
+    fill[0] = 1;
     std::size_t pending = 1;
     for (std::uint32_t d = 0; pending > 0; ++d) {
-      auto& bucket = buckets_[d % kBuckets];
+      const std::uint32_t here = d % kBuckets;
+      const std::size_t m = fill[here];
+      if (m == 0) continue;
+      const std::uint32_t* const bucket = buckets_[here].data();
+      // Relaxing from distance d pushes straight moves to d + 10 and diagonal ones to d + 14,
+      // at most four of each per entry, never into this bucket.
+      const std::uint32_t sk = (d + kStraight) % kBuckets, dk = (d + kDiagonal) % kBuckets;
+      for (const std::uint32_t t : {sk, dk}) {
+        auto& b = buckets_[t];
+        if (b.size() < fill[t] + 4 * m) b.resize(std::max(2 * b.size(), fill[t] + 4 * m));
+      }
+      std::uint32_t* const s_begin = buckets_[sk].data() + fill[sk];
+      std::uint32_t* const d_begin = buckets_[dk].data() + fill[dk];
+      std::uint32_t* s_end = s_begin;
+      std::uint32_t* d_end = d_begin;
       // Passable: free, and not tight once the wave is beyond the escape distance.
       const std::uint8_t blocking = d < escape ? 0 : kTightC;
-      // Relaxing from distance d only pushes to d + 10 or d + 14, never into this bucket.
-      for (std::size_t b = 0; b < bucket.size(); ++b) {
+      for (std::size_t b = 0; b < m; ++b) {
         const std::uint32_t u = bucket[b];
-        --pending;
         if (dist[u] != d) continue;  // stale entry
         ++out.cells_visited;
         // Every window cell the wave settles has its 8 neighbours in the window: the start
@@ -363,29 +379,38 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
           c[u] |= kFrontierC;
           frontier_cells.push_back(u);
         }
-        auto relax = [&](std::uint32_t nb, std::uint32_t cost) __attribute__((always_inline)) {
-          const std::uint32_t nd = d + cost;
-          if (nd >= dist[nb]) return;
-          dist[nb] = nd;
-          buckets_[nd % kBuckets].push_back(nb);
-          ++pending;
+        const std::uint32_t ds = d + kStraight, dd = d + kDiagonal;
+        auto straight = [&](std::uint32_t nb) __attribute__((always_inline)) {
+          if (ds >= dist[nb]) return;
+          dist[nb] = ds;
+          *s_end++ = nb;
+        };
+        auto diagonal = [&](std::uint32_t nb) __attribute__((always_inline)) {
+          if (dd >= dist[nb]) return;
+          dist[nb] = dd;
+          *d_end++ = nb;
         };
         const auto pass = [blocking](std::uint8_t k) {
           return (k & (kFreeC | blocking)) == kFreeC;
         };
         const bool fl = pass(cl), fr = pass(cr), fd = pass(cd), fu = pass(cu);
-        if (fl) relax(u - 1, kStraight);
-        if (fr) relax(u + 1, kStraight);
-        if (fd) relax(u - uw, kStraight);
-        if (fu) relax(u + uw, kStraight);
+        if (fl) straight(u - 1);
+        if (fr) straight(u + 1);
+        if (fd) straight(u - uw);
+        if (fu) straight(u + uw);
         // Diagonals only between two free orthogonal cells: a Bresenham-drawn diagonal wall
         // is 8-connected, and cutting its corners would leak the wavefront through it.
-        if (fl && fd && pass(c[u - uw - 1])) relax(u - uw - 1, kDiagonal);
-        if (fr && fd && pass(c[u - uw + 1])) relax(u - uw + 1, kDiagonal);
-        if (fl && fu && pass(c[u + uw - 1])) relax(u + uw - 1, kDiagonal);
-        if (fr && fu && pass(c[u + uw + 1])) relax(u + uw + 1, kDiagonal);
+        if (fl && fd && pass(c[u - uw - 1])) diagonal(u - uw - 1);
+        if (fr && fd && pass(c[u - uw + 1])) diagonal(u - uw + 1);
+        if (fl && fu && pass(c[u + uw - 1])) diagonal(u + uw - 1);
+        if (fr && fu && pass(c[u + uw + 1])) diagonal(u + uw + 1);
       }
-      bucket.clear();
+      const auto pushed_s = static_cast<std::size_t>(s_end - s_begin);
+      const auto pushed_d = static_cast<std::size_t>(d_end - d_begin);
+      fill[sk] += pushed_s;
+      fill[dk] += pushed_d;
+      fill[here] = 0;
+      pending = pending - m + pushed_s + pushed_d;
     }
   }
   out.frontier_cells = frontier_cells.size();
