@@ -335,8 +335,12 @@ const ExplorationResult& FrontierExplorer::update(const world::OccupancyGrid& ma
         }
       }
     }
-    dist_.assign(ln, kInf);
+    // kInf is all one bits: filled as bytes, because GCC -O2 leaves std::fill of 32-bit words
+    // a scalar loop (one store per cell; the window has up to a million cells).
+    static_assert(kInf == 0xffffffffu);
+    if (dist_.size() < ln) dist_.resize(ln);
     std::uint32_t* dist = dist_.data();
+    std::memset(dist, 0xff, ln * sizeof(std::uint32_t));
 
     // Tight cells stay passable while the wave is within this of the start (tenths of a cell).
     const auto escape = static_cast<std::uint32_t>(std::ceil((reach + 1.0) * kStraight));
