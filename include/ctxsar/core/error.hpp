@@ -42,7 +42,12 @@ class InputError : public RuntimeError {
  private:
   static std::string format(const std::string& file, int line, const std::string& message) {
     std::string out = file;
-    if (line > 0) out += ":" + std::to_string(line);
+    // Appended piece by piece: GCC 12 at -O3 reports a false -Wrestrict in ":" + std::string&&
+    // (GCC bug 105651) wherever this constructor is inlined.
+    if (line > 0) {
+      out += ':';
+      out += std::to_string(line);
+    }
     if (!out.empty()) out += ": ";
     return out + message;
   }
