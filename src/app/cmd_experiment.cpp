@@ -12,6 +12,7 @@
 #include <ctxsar/experiment/condition_table.hpp>
 #include <ctxsar/experiment/report.hpp>
 #include <ctxsar/experiment/sweep.hpp>
+#include <ctxsar/sim/sim_options_text.hpp>
 
 #include <signal.h>
 #include <unistd.h>
@@ -44,6 +45,7 @@ struct ExperimentArgs {
   std::string world, rules_context, rules_free;
   double duration_s = 900.0;
   double hazard_scale = 1.0;
+  std::vector<std::string> sim;  ///< --sim KEY=VALUE
   std::uint64_t seed = 1;
   std::string out = "out/experiment";
   std::string shard;
@@ -117,6 +119,14 @@ int runExperiment(const ExperimentArgs& a) {
       a.rules_free.empty() ? shippedPath("prolog/rules/context_free.pl") : fs::path(a.rules_free);
   o.duration_s = a.duration_s;
   o.hazard_scale = a.hazard_scale;
+  {
+    // Checked here, before any child runs (each child would refuse them with exit 2).
+    sim::SimOverrides overrides;
+    for (const std::string& kv : a.sim) sim::parseSimOverride(kv, overrides);
+    sim::SimOptions checked;
+    sim::applySimOverrides(overrides, checked);
+    o.sim_overrides = overrides;
+  }
   o.first_seed = a.seed;
   o.out_dir = a.out;
   if (!a.shard.empty()) std::tie(o.shard_index, o.shard_count) = experiment::parseShard(a.shard);
@@ -301,6 +311,10 @@ void registerExperimentCommand(CLI::App& app, Runner& run) {
                 "to escape (docs/simulation.md)")
       ->check(positive(false))
       ->capture_default_str();
+  e->add_option("--sim", args->sim,
+                "KEY=VALUE: every mission's ctxsar run --sim (a simulator constant, "
+                "docs/simulation.md; repeatable; recorded in campaign.json and the report)")
+      ->allow_extra_args(false);
   e->add_option("--seed", args->seed, "seed of run 1; run i uses seed S0 + i - 1")
       ->check(kNonNegativeInteger)
       ->capture_default_str();

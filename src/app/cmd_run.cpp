@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace ctxsar::app {
 namespace {
@@ -30,6 +31,7 @@ struct RunArgs {
   std::uint64_t seed = 1;
   std::optional<double> realtime;  ///< default 0, or 1 with --repl / --listen
   double hazard_scale = 1.0;
+  std::vector<std::string> sim;  ///< --sim KEY=VALUE, in the order given
   std::string out;
   bool repl = false;
   std::string listen;
@@ -94,6 +96,7 @@ int runMission(const RunArgs& a) {
   o.realtime = a.realtime.value_or(live ? 1.0 : 0.0);
   o.threaded_context = o.realtime > 0.0;  // DESIGN §1: paced runs never block S on R
   o.hazard_scale = a.hazard_scale;
+  for (const std::string& kv : a.sim) sim::parseSimOverride(kv, o.sim_overrides);
   o.out_dir = a.out.empty() ? fs::path("out") / ("run-" + std::to_string(a.seed)) : fs::path(a.out);
   o.validate();  // bad options are bad input before Prolog starts
   std::optional<context::ListenAddress> address;
@@ -136,6 +139,11 @@ void registerRunCommand(CLI::App& app, Runner& run) {
       "--hazard-scale", args->hazard_scale,
       "X > 0: stalls X times as likely and X times as slow to escape (docs/simulation.md; "
       "default 1)");
+  r->add_option("--sim", args->sim,
+                "KEY=VALUE: a simulator constant other than its documented value, e.g. "
+                "laser_beams=181 or laser_range_m=10 (the keys of docs/simulation.md; repeatable; "
+                "recorded in summary.json's sim_options)")
+      ->allow_extra_args(false);
   r->add_option("--out", args->out, "output folder (default out/run-<seed>)");
   r->add_flag("--repl", args->repl,
               "an interactive SWI-Prolog prompt on the running mission (docs/live.md); ending "

@@ -5,6 +5,7 @@
 #include "settings_file.hpp"
 
 #include <ctxsar/core/error.hpp>
+#include <ctxsar/core/number_text.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -26,15 +27,17 @@ json settingsJson(const CampaignOptions& o) {
           {"rules_context", normal(o.rules_context)},
           {"rules_free", normal(o.rules_free)},
           {"duration_s", o.duration_s},
-          {"hazard_scale", o.hazard_scale}};
+          {"hazard_scale", o.hazard_scale},
+          {"sim_options", o.sim_overrides}};
 }
 
 /// OUT/campaign.json holds the settings that make run folders comparable; a resume with other
 /// settings would mix missions of different experiments.
 void checkOrWriteCampaignFile(const CampaignOptions& o) {
-  // A folder of an older ctxsar has no hazard scale: its missions ran at 1.
+  // A folder of an older ctxsar has no hazard scale and no simulator constants: its missions
+  // ran at 1 and with the documented ones.
   checkOrWriteSettingsFile(o.out_dir / "campaign.json", settingsJson(o), "an experiment",
-                           {{"hazard_scale", 1.0}});
+                           {{"hazard_scale", 1.0}, {"sim_options", json::object()}});
 }
 
 }  // namespace
@@ -102,12 +105,14 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
   const std::vector<PlannedRun> plan = planRuns(o);
   std::vector<MissionJob> jobs;
   for (const PlannedRun& r : plan) {
-    jobs.push_back({r.system,
-                    r.seed,
-                    r.dir,
-                    {"run", "--world", o.world.string(), "--rules", r.rules.string(), "--duration",
-                     exactNumber(o.duration_s), "--hazard-scale", exactNumber(o.hazard_scale),
-                     "--seed", std::to_string(r.seed)}});
+    std::vector<std::string> args{"run", "--world", o.world.string(), "--rules", r.rules.string(),
+                                  "--duration", exactNumber(o.duration_s), "--hazard-scale",
+                                  exactNumber(o.hazard_scale), "--seed", std::to_string(r.seed)};
+    for (const auto& [key, v] : o.sim_overrides) {
+      args.emplace_back("--sim");
+      args.push_back(key + "=" + exactNumber(v));
+    }
+    jobs.push_back({r.system, r.seed, r.dir, std::move(args)});
   }
   const MissionBatch batch =
       runMissions(jobs, {o.jobs, o.executable, o.executable_prefix_args}, stop, on_progress);
@@ -123,6 +128,7 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
   d.settings.rules_free = normal(o.rules_free);
   d.settings.duration_s = o.duration_s;
   d.settings.hazard_scale = o.hazard_scale;
+  d.settings.sim_overrides = o.sim_overrides;
   if (o.shard_count > 1) {
     d.settings.shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
   }
@@ -182,6 +188,10 @@ ExperimentData mergeExperiments(const std::vector<fs::path>& dirs) {
       }
       if (a.hazard_scale != s.hazard_scale) {
         mismatch("hazard scale", exactNumber(a.hazard_scale), exactNumber(s.hazard_scale));
+      }
+      if (a.sim_overrides != s.sim_overrides) {
+        mismatch("simulator constants (--sim)", keyValuesText(a.sim_overrides),
+                 keyValuesText(s.sim_overrides));
       }
     }
     seeds.insert(s.seeds.begin(), s.seeds.end());

@@ -3,6 +3,7 @@
 #include <ctxsar/experiment/report.hpp>
 
 #include <ctxsar/core/error.hpp>
+#include <ctxsar/core/number_text.hpp>
 #include <ctxsar/experiment/figures.hpp>
 #include <ctxsar/experiment/stats_json.hpp>
 
@@ -360,6 +361,7 @@ json summaryJson(const ExperimentData& data, const LillieforsOptions& options) {
   j["settings"] = {{"world", s.world},           {"rules_context", s.rules_context},
                    {"rules_free", s.rules_free}, {"duration_s", s.duration_s},
                    {"hazard_scale", s.hazard_scale},
+                   {"sim_options", s.sim_overrides},
                    {"seeds", s.seeds},           {"runs", s.seeds.size()},
                    {"shard", s.shard},           {"checkpoints_s", checkpoints}};
   json failed = json::array();
@@ -386,6 +388,16 @@ std::pair<ExperimentSettings, std::vector<FailedRun>> settingsFromSummary(
     s.duration_s = needNumber(st, "duration_s", where);
     // Older summaries have no hazard scale: their missions ran at 1.
     if (st.contains("hazard_scale")) s.hazard_scale = needNumber(st, "hazard_scale", where);
+    // ... and no simulator constants: their missions ran with the documented ones.
+    if (st.contains("sim_options")) {
+      const json& so = st["sim_options"];
+      if (!so.is_object()) throw InputError(where, 0, "settings.sim_options: expected an object");
+      for (const auto& [key, v] : so.items()) {
+        if (!v.is_number())
+          throw InputError(where, 0, "settings.sim_options." + key + ": expected a number");
+        s.sim_overrides[key] = v.get<double>();
+      }
+    }
     s.seeds = need(st, "seeds", where).get<std::vector<std::uint64_t>>();
     if (st.contains("shard") && st["shard"].is_string()) s.shard = st["shard"];
     std::vector<FailedRun> failed;
@@ -450,6 +462,10 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
   if (s.hazard_scale != 1.0) {
     out << "| hazard scale | " << s.hazard_scale
         << " (stalls this many times as likely and as slow to escape) |\n";
+  }
+  if (!s.sim_overrides.empty()) {
+    out << "| simulator constants (`--sim`) | `" << keyValuesText(s.sim_overrides)
+        << "` (the others as in docs/simulation.md) |\n";
   }
   out << "| seeds | " << s.seeds.size();
   if (!s.seeds.empty()) out << " (" << s.seeds.front() << " … " << s.seeds.back() << ")";

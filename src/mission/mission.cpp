@@ -218,6 +218,8 @@ void MissionOptions::validate() const {
     bad("--hazard-scale must be a positive number (1: the simulator as documented)");
   if (threaded_context && !(realtime > 0.0))
     bad("the threaded context loop (live mode) needs --realtime > 0");
+  sim::SimOptions checked;
+  sim::applySimOverrides(sim_overrides, checked);  // throws InputError naming the key
 }
 
 std::string MissionSummary::toJson() const {
@@ -227,6 +229,9 @@ std::string MissionSummary::toJson() const {
   j["world"] = world;
   j["duration_s"] = duration_s;
   j["hazard_scale"] = hazard_scale;
+  json sim_options = json::object();
+  for (const auto& [key, v] : sim_overrides) sim_options[key] = v;
+  j["sim_options"] = sim_options;
   j["end_time_s"] = end_time_s;
   json e = json::object();
   for (const auto& [t, a] : explored_m2) e[std::to_string(t)] = a;
@@ -394,6 +399,7 @@ void Mission::Impl::load() {
   robot::seedOmplProcessOnce(static_cast<std::uint32_t>(opt.seed));
 
   sim::SimOptions so;
+  sim::applySimOverrides(opt.sim_overrides, so);
   so.dt_s = opt.s_step_s;
   so.hazard_scale = opt.hazard_scale;
   sim = std::make_unique<sim::Simulator>(*world, so, opt.seed, opt.events);
@@ -781,6 +787,7 @@ MissionSummary Mission::run() {
   sum.world = m.opt.world_dir.string();
   sum.duration_s = m.opt.duration_s;
   sum.hazard_scale = m.opt.hazard_scale;
+  sum.sim_overrides = m.opt.sim_overrides;
 
   const double dt = m.opt.s_step_s;
   const long steps = std::lround(m.opt.duration_s / dt);

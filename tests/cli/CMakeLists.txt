@@ -50,6 +50,14 @@ ctxsar_cli_test(experiment_merge_not_an_experiment 2 ARGS experiment merge tests
 ctxsar_cli_test(experiment_bad_hazard_scale 2 ARGS experiment --hazard-scale -1 STDERR_HAS "expected a positive number")
 ctxsar_cli_test(run_bad_hazard_scale 2 ARGS run --world tests/data/worlds/small --hazard-scale 0
   --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_hazard STDERR_HAS "--hazard-scale must be a positive number")
+ctxsar_cli_test(run_sim_unknown_key 2 ARGS run --world tests/data/worlds/small --sim laser_beam=181
+  --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_sim STDERR_HAS "unknown simulator constant 'laser_beam' \\(did you mean laser_beams\\?\\)")
+ctxsar_cli_test(run_sim_out_of_range 2 ARGS run --world tests/data/worlds/small --sim laser_beams=1
+  --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_sim STDERR_HAS "--sim: laser_beams = 1.*expected in \\[2, 4096\\]")
+ctxsar_cli_test(run_sim_not_a_number 2 ARGS run --world tests/data/worlds/small --sim laser_range_m=far
+  --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_sim STDERR_HAS "expected a finite number for laser_range_m, got 'far'")
+ctxsar_cli_test(experiment_sim_unknown_key 2 ARGS experiment --sim tilted_beam=46
+  --out ${CMAKE_CURRENT_BINARY_DIR}/experiment_bad_sim STDERR_HAS "did you mean tilted_beams")
 ctxsar_cli_test(experiment_sweep_without_param 2 ARGS experiment sweep STDERR_HAS "--param is required")
 ctxsar_cli_test(experiment_sweep_bad_param 2 ARGS experiment sweep --param max_speed
   --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad STDERR_HAS "--param expects NAME=V1,V2")

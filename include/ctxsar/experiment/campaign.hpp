@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct CampaignOptions {
   std::filesystem::path rules_free;
   double duration_s = 900.0;  ///< simulated seconds per mission
   double hazard_scale = 1.0;  ///< `ctxsar run --hazard-scale` of every mission (> 0)
+  /// `ctxsar run --sim KEY=VALUE` of every mission: simulator constants, already checked
+  /// (`ctxsar experiment` parses them with sim/sim_options_text.hpp before anything runs).
+  std::map<std::string, double> sim_overrides;
   std::uint64_t first_seed = 1;
   std::filesystem::path out_dir;
   std::size_t shard_index = 1;  ///< 1-based shard I of shard_count

@@ -71,6 +71,7 @@ struct ExperimentSettings {
   std::string rules_free;
   double duration_s = 900.0;
   double hazard_scale = 1.0;         ///< `ctxsar run --hazard-scale` of every mission
+  std::map<std::string, double> sim_overrides;  ///< `ctxsar run --sim KEY=VALUE` of every mission
   std::vector<std::uint64_t> seeds;  ///< the seeds this output covers, ascending
   std::string shard;                 ///< "I/N", or "" for a whole experiment or a merge
 };

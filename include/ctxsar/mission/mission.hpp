@@ -10,6 +10,7 @@
 #include <ctxsar/mission/live_context_source.hpp>
 #include <ctxsar/mission/module_params.hpp>
 #include <ctxsar/sim/sim_event.hpp>
+#include <ctxsar/sim/sim_options_text.hpp>
 #include <ctxsar/mission/rule_watcher.hpp>
 
 #include <cstdint>
@@ -46,6 +47,9 @@ struct MissionOptions {
   /// sim::SimOptions::hazard_scale: stalls this many times as likely and as hard to escape (the
   /// sensitivity study, docs/experiments.md). validate() refuses X <= 0.
   double hazard_scale = 1.0;
+  /// Simulator constants set by name (`ctxsar run --sim KEY=VALUE`, sim/sim_options_text.hpp):
+  /// the same for every rule set, recorded in summary.json. validate() checks their ranges.
+  sim::SimOverrides sim_overrides;
   /// Live mode (docs/mission.md, "Timing"): the context loop (R, logging, reloads) runs on its
   /// own thread; the S loop posts each snapshot and applies each cycle's decisions at the first
   /// S step after they are ready, never waiting for R. Not reproducible. Requires realtime > 0
@@ -118,6 +122,7 @@ struct MissionSummary {
   std::string world;
   double duration_s = 0.0;
   double hazard_scale = 1.0;  ///< MissionOptions::hazard_scale
+  sim::SimOverrides sim_overrides;  ///< MissionOptions::sim_overrides (summary.json: sim_options)
   double end_time_s = 0.0;  ///< when the loop stopped (duration, or the robot's end)
   /// Known area of the robot's map (m²) at the checkpoints 300, 600, 900 s that the mission
   /// reached or outlived (a dead robot's map stays as it was).

@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <fstream>
+#include <map>
 #include <set>
 
 namespace ctxsar::experiment {
@@ -169,6 +170,38 @@ TEST_F(CampaignTest, HazardScaleReachesEveryMissionAndGuardsTheFolder) {
   }
   o.hazard_scale = 0.0;
   EXPECT_THROW(Campaign{o}, InputError);
+}
+
+TEST_F(CampaignTest, SimulatorConstantsReachEveryMissionAndGuardTheFolder) {
+  const std::atomic<bool> stop{false};
+  CampaignOptions o = options(1);
+  o.sim_overrides = {{"laser_beams", 181}, {"laser_range_m", 10.5}};
+  const CampaignResult r = Campaign(o).run(stop);
+  EXPECT_EQ(r.data.settings.sim_overrides, o.sim_overrides);
+  for (const char* system : {kContext, kContextFree}) {
+    std::ifstream in(dir_ / "out" / "runs" / system / "seed-1" / "summary.json");
+    const nlohmann::json child = nlohmann::json::parse(in);
+    EXPECT_EQ(child["sim_options"], (nlohmann::json{{"laser_beams", 181}, {"laser_range_m", 10.5}}))
+        << child.dump();
+  }
+  const nlohmann::json summary = summaryJson(r.data, {.monte_carlo_samples = 0});
+  EXPECT_EQ(summary["settings"]["sim_options"]["laser_range_m"], 10.5);
+  // The summary reads back with them (experiment merge), and the report names them.
+  EXPECT_EQ(settingsFromSummary(summary, "summary.json").first.sim_overrides, o.sim_overrides);
+  EXPECT_NE(reportMarkdown(r.data, summary, {}).find("`laser_beams=181 laser_range_m=10.5`"),
+            std::string::npos);
+  // A resume with other constants, or with none, would mix two experiments.
+  for (const std::map<std::string, double>& other :
+       {std::map<std::string, double>{{"laser_beams", 91}}, std::map<std::string, double>{}}) {
+    CampaignOptions again = o;
+    again.sim_overrides = other;
+    try {
+      Campaign(again).run(stop);
+      FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("sim_options"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(CampaignTest, AFolderWithoutAHazardScaleResumesAtScaleOne) {
