@@ -58,6 +58,7 @@ struct SweepArgs {
   std::string world;
   double duration_s = 900.0;
   double hazard_scale = 1.0;
+  std::vector<std::string> sim;  ///< --sim KEY=VALUE
   std::uint64_t seed = 1;
   std::string out = "out/sweep";
   bool dry_run = false;
@@ -108,6 +109,16 @@ void installStopHandlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
+/// The --sim KEY=VALUE arguments, checked here before any child runs (each child would refuse
+/// them with exit 2). @throws ctxsar::InputError naming the bad one.
+sim::SimOverrides checkedSimOverrides(const std::vector<std::string>& args) {
+  sim::SimOverrides overrides;
+  for (const std::string& kv : args) sim::parseSimOverride(kv, overrides);
+  sim::SimOptions checked;
+  sim::applySimOverrides(overrides, checked);
+  return overrides;
+}
+
 int runExperiment(const ExperimentArgs& a) {
   experiment::CampaignOptions o;
   o.runs = a.runs;
@@ -119,14 +130,7 @@ int runExperiment(const ExperimentArgs& a) {
       a.rules_free.empty() ? shippedPath("prolog/rules/context_free.pl") : fs::path(a.rules_free);
   o.duration_s = a.duration_s;
   o.hazard_scale = a.hazard_scale;
-  {
-    // Checked here, before any child runs (each child would refuse them with exit 2).
-    sim::SimOverrides overrides;
-    for (const std::string& kv : a.sim) sim::parseSimOverride(kv, overrides);
-    sim::SimOptions checked;
-    sim::applySimOverrides(overrides, checked);
-    o.sim_overrides = overrides;
-  }
+  o.sim_overrides = checkedSimOverrides(a.sim);
   o.first_seed = a.seed;
   o.out_dir = a.out;
   if (!a.shard.empty()) std::tie(o.shard_index, o.shard_count) = experiment::parseShard(a.shard);
@@ -175,6 +179,7 @@ int runSweep(const SweepArgs& a) {
   o.world = a.world.empty() ? shippedPath("maps/german_open_2008") : fs::path(a.world);
   o.duration_s = a.duration_s;
   o.hazard_scale = a.hazard_scale;
+  o.sim_overrides = checkedSimOverrides(a.sim);
   o.first_seed = a.seed;
   o.out_dir = a.out;
   o.executable = selfExecutable();
@@ -355,6 +360,7 @@ void registerExperimentCommand(CLI::App& app, Runner& run) {
   sw->add_option("--hazard-scale", sargs->hazard_scale, "as ctxsar experiment --hazard-scale")
       ->check(positive(false))
       ->capture_default_str();
+  sw->add_option("--sim", sargs->sim, "as ctxsar experiment --sim")->allow_extra_args(false);
   sw->add_option("--seed", sargs->seed, "first seed; the settings all run seeds S0 ... S0 + N - 1")
       ->check(kNonNegativeInteger)
       ->capture_default_str();

@@ -6,6 +6,7 @@
 #include "settings_file.hpp"
 
 #include <ctxsar/core/error.hpp>
+#include <ctxsar/core/number_text.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -66,6 +67,7 @@ json settingsJson(const SweepOptions& o) {
   return {{"world", o.world.lexically_normal().string()},
           {"duration_s", o.duration_s},
           {"hazard_scale", o.hazard_scale},
+          {"sim_options", o.sim_overrides},
           {"parameters", params}};
 }
 
@@ -271,6 +273,8 @@ std::string sweepMarkdown(const SweepResult& r, const SweepOptions& o) {
   out << "| world | `" << o.world.lexically_normal().string() << "` |\n";
   out << "| mission duration | " << fixed(o.duration_s, 0) << " s |\n";
   if (o.hazard_scale != 1.0) out << "| hazard scale | " << o.hazard_scale << " |\n";
+  if (!o.sim_overrides.empty())
+    out << "| simulator constants (`--sim`) | `" << keyValuesText(o.sim_overrides) << "` |\n";
   for (const SweepParameter& p : o.parameters) {
     out << "| `" << p.name << "` | ";
     for (std::size_t k = 0; k < p.values.size(); ++k) out << (k ? ", " : "") << p.values[k];
@@ -310,6 +314,7 @@ std::string sweepMarkdown(const SweepResult& r, const SweepOptions& o) {
         << (o.out_dir / "best.pl").string() << " --world " << o.world.string() << " --duration "
         << exactNumber(o.duration_s);
     if (o.hazard_scale != 1.0) out << " --hazard-scale " << exactNumber(o.hazard_scale);
+    for (const auto& [key, v] : o.sim_overrides) out << " --sim " << key << "=" << shortestNumber(v);
     out << " --seed " << final_seed << " --runs 10 --out " << (o.out_dir / "final").string()
         << "\n```\n\n";
   }
@@ -339,7 +344,9 @@ std::vector<fs::path> Sweep::writeRuleFiles() const {
   std::error_code ec;
   fs::create_directories(o.out_dir / "rules", ec);
   if (ec) throw InputError(o.out_dir.string(), 0, "cannot create the folder: " + ec.message());
-  checkOrWriteSettingsFile(o.out_dir / "sweep.json", settingsJson(o), "a sweep");
+  // A sweep folder of an older ctxsar has no simulator constants: its missions had none.
+  checkOrWriteSettingsFile(o.out_dir / "sweep.json", settingsJson(o), "a sweep",
+                           {{"sim_options", json::object()}});
   std::vector<fs::path> files;
   for (const SweepSetting& s : settings_) {
     const fs::path f = o.out_dir / "rules" / (s.id + ".pl");
@@ -361,12 +368,17 @@ SweepResult Sweep::run(const std::atomic<bool>& stop,
   for (std::size_t i = 0; i < o.runs; ++i) {
     const std::uint64_t seed = o.first_seed + i;
     for (std::size_t k = 0; k < settings_.size(); ++k) {
-      jobs.push_back({settings_[k].id,
-                      seed,
+      std::vector<std::string> args{"run", "--world", o.world.string(), "--rules",
+                                    rules[k].string(), "--duration", exactNumber(o.duration_s),
+                                    "--hazard-scale", exactNumber(o.hazard_scale), "--seed",
+                                    std::to_string(seed)};
+      for (const auto& [key, v] : o.sim_overrides) {
+        args.emplace_back("--sim");
+        args.push_back(key + "=" + exactNumber(v));
+      }
+      jobs.push_back({settings_[k].id, seed,
                       o.out_dir / "runs" / settings_[k].id / ("seed-" + std::to_string(seed)),
-                      {"run", "--world", o.world.string(), "--rules", rules[k].string(),
-                       "--duration", exactNumber(o.duration_s), "--hazard-scale",
-                       exactNumber(o.hazard_scale), "--seed", std::to_string(seed)}});
+                      std::move(args)});
       setting_of.push_back(k);
     }
   }

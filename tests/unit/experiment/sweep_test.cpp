@@ -165,7 +165,11 @@ SweepOptions fakeOptions(const fs::path& dir) {
 
 TEST(Sweep, RunsEverySettingOnTheSameSeedsRanksAndResumes) {
   const fs::path dir = scratch("run");
-  const SweepOptions o = fakeOptions(dir);
+  const SweepOptions o = [&] {
+    SweepOptions with_sim = fakeOptions(dir);
+    with_sim.sim_overrides = {{"laser_range_m", 10.0}};
+    return with_sim;
+  }();
   const Sweep sweep(o);
   std::atomic<bool> stop{false};
   const SweepResult r = sweep.run(stop);
@@ -192,11 +196,14 @@ TEST(Sweep, RunsEverySettingOnTheSameSeedsRanksAndResumes) {
   EXPECT_NE(csv.find("\n1," + r.rows[0].setting.id + ",highSpeed,"), std::string::npos) << csv;
   const std::string md = slurp(o.out_dir / "sweep.md");
   EXPECT_NE(md.find("--rules-free " + (o.out_dir / "best.pl").string()), std::string::npos);
-  EXPECT_NE(md.find("--hazard-scale 1.5 --seed 1001"), std::string::npos) << md;
-  // Every mission got the hazard scale.
+  EXPECT_NE(md.find("--hazard-scale 1.5 --sim laser_range_m=10 --seed 1001"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("`laser_range_m=10`"), std::string::npos) << md;
+  // Every mission got the hazard scale and the simulator constant.
   const std::string child =
       slurp(o.out_dir / "runs" / "lowSpeed_finePlanner" / "seed-2" / "summary.json");
   EXPECT_NE(child.find("\"hazard_scale\": 1.5"), std::string::npos) << child;
+  EXPECT_NE(child.find("\"sim_options\": {\"laser_range_m\": 10}"), std::string::npos) << child;
 
   // Resume: nothing runs again.
   const SweepResult again = Sweep(o).run(stop);
@@ -210,6 +217,9 @@ TEST(Sweep, RunsEverySettingOnTheSameSeedsRanksAndResumes) {
   EXPECT_THROW(Sweep(other).run(stop), InputError);
   other = o;
   other.hazard_scale = 1.0;
+  EXPECT_THROW(Sweep(other).writeRuleFiles(), InputError);
+  other = o;
+  other.sim_overrides.clear();
   EXPECT_THROW(Sweep(other).writeRuleFiles(), InputError);
 }
 
