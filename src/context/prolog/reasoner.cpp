@@ -15,7 +15,10 @@ namespace ctxsar::context {
 
 std::string Diagnostic::format() const {
   std::string out = file;
-  if (line > 0) out += ":" + std::to_string(line);
+  if (line > 0) {  // piece by piece, as InputError's (GCC 12 -O3's false -Wrestrict)
+    out += ':';
+    out += std::to_string(line);
+  }
   out += ": ";
   if (severity == Severity::Warning) out += "warning: ";
   return out + message;

@@ -132,7 +132,10 @@ TEST(Functions, ElevationCriticalAndFrontiers) {
   s.frontiers.push_back({41, {1.0, 1.0}});
   s.frontiers.push_back({40, {2.0, 2.0}});
   std::string ids;
-  for (const auto& f : s.frontiers) ids += (ids.empty() ? "" : ",") + std::to_string(f.id);
+  for (const auto& f : s.frontiers) {
+    if (!ids.empty()) ids += ',';
+    ids += std::to_string(f.id);
+  }
   EXPECT_EQ(ask(s, "findall(F, ctxsar_fn:'$frontier'(F), Fs)"), Strings{"Fs = [" + ids + "]"});
   EXPECT_EQ(ask(s, "ctxsar_fn:'$frontier'(40)"), Strings{"true"});
   EXPECT_TRUE(ask(s, "ctxsar_fn:'$frontier'(39)").empty());

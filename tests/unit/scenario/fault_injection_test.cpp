@@ -49,8 +49,9 @@ class FaultInjection : public ::testing::Test {
     scenario::writeGridWorld(g, sim::Pose2{3.5, 4.5, 0.0}, root_ / "world");
     // A 40 m corridor, longer than the laser's range: the robot needs plans to explore it.
     scenario::GridSpec c;
-    c.rows = {std::string(42, '#'), "#" + std::string(40, '.') + "#",
-              "#" + std::string(40, '.') + "#", std::string(42, '#')};
+    std::string inside(42, '.');
+    inside.front() = inside.back() = '#';
+    c.rows = {std::string(42, '#'), inside, inside, std::string(42, '#')};
     c.mobility.assign(c.rows.size(), std::string(42, 'e'));
     c.victims = c.mobility;
     scenario::writeGridWorld(c, sim::Pose2{2.5, 1.5, 0.0}, root_ / "corridor");
