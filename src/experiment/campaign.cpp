@@ -108,10 +108,8 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
     std::vector<std::string> args{"run", "--world", o.world.string(), "--rules", r.rules.string(),
                                   "--duration", exactNumber(o.duration_s), "--hazard-scale",
                                   exactNumber(o.hazard_scale), "--seed", std::to_string(r.seed)};
-    for (const auto& [key, v] : o.sim_overrides) {
-      args.emplace_back("--sim");
-      args.push_back(key + "=" + exactNumber(v));
-    }
+    const std::vector<std::string> sim = simArgs(o.sim_overrides);
+    args.insert(args.end(), sim.begin(), sim.end());
     jobs.push_back({r.system, r.seed, r.dir, std::move(args)});
   }
   const MissionBatch batch =

@@ -100,6 +100,15 @@ std::string exactNumber(double x) {
   return buf;
 }
 
+std::vector<std::string> simArgs(const std::map<std::string, double>& sim_overrides) {
+  std::vector<std::string> args;
+  for (const auto& [key, v] : sim_overrides) {
+    args.emplace_back("--sim");
+    args.push_back(key + "=" + exactNumber(v));
+  }
+  return args;
+}
+
 bool runFinished(const fs::path& dir) {
   if (!fs::exists(dir / "summary.json")) return false;
   try {

@@ -314,7 +314,8 @@ std::string sweepMarkdown(const SweepResult& r, const SweepOptions& o) {
         << (o.out_dir / "best.pl").string() << " --world " << o.world.string() << " --duration "
         << exactNumber(o.duration_s);
     if (o.hazard_scale != 1.0) out << " --hazard-scale " << exactNumber(o.hazard_scale);
-    for (const auto& [key, v] : o.sim_overrides) out << " --sim " << key << "=" << shortestNumber(v);
+    for (const auto& [key, v] : o.sim_overrides)
+      out << " --sim " << key << "=" << shortestNumber(v);
     out << " --seed " << final_seed << " --runs 10 --out " << (o.out_dir / "final").string()
         << "\n```\n\n";
   }
@@ -372,10 +373,8 @@ SweepResult Sweep::run(const std::atomic<bool>& stop,
                                     rules[k].string(), "--duration", exactNumber(o.duration_s),
                                     "--hazard-scale", exactNumber(o.hazard_scale), "--seed",
                                     std::to_string(seed)};
-      for (const auto& [key, v] : o.sim_overrides) {
-        args.emplace_back("--sim");
-        args.push_back(key + "=" + exactNumber(v));
-      }
+      const std::vector<std::string> sim = simArgs(o.sim_overrides);
+      args.insert(args.end(), sim.begin(), sim.end());
       jobs.push_back({settings_[k].id, seed,
                       o.out_dir / "runs" / settings_[k].id / ("seed-" + std::to_string(seed)),
                       std::move(args)});
