@@ -10,8 +10,7 @@ function(ctxsar_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/
   target_compile_definitions(${name} PRIVATE
     CTXSAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CTXSAR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
-    CTXSAR_CONFORMANCE_DIR="${PROJECT_SOURCE_DIR}/../shared/conformance")
+    CTXSAR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   ctxsar_target_defaults(${name})
   if(ARG_LABELS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS "${ARG_LABELS}")
@@ -28,6 +27,9 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
+
+# The optional conformance stage: other projects' files (tests/conformance/CMakeLists.txt).
+add_subdirectory(conformance)
 
 # plunit tests of the shipped rule files, run through `ctxsar rules test`.
 if(EXISTS ${PROJECT_SOURCE_DIR}/prolog/tests/CMakeLists.txt)

@@ -46,6 +46,16 @@ mode: {mode}
 """
 
 
+def bmp(rows):
+    """rows: list of lists of gray values, top row first. An uncompressed (BI_RGB) 24-bit BMP, as
+    GIMP and ImageMagick save a map: rows bottom-up, each padded to 4 bytes."""
+    h, w = len(rows), len(rows[0])
+    pad = (4 - (3 * w) % 4) % 4
+    body = b"".join(b"".join(bytes((v, v, v)) for v in row) + bytes(pad) for row in reversed(rows))
+    header = struct.pack("<IiiHHIIiiII", 40, w, h, 1, 24, 0, len(body), 2835, 2835, 0, 0)
+    return b"BM" + struct.pack("<IHHI", 14 + len(header) + len(body), 0, 0, 14 + len(header)) + header + body
+
+
 def nav2(image, resolution="0.5", origin="[1.0, -2.0, 0.0]", negate=0, mode="trinary", extra=""):
     return NAV2.format(image=image, resolution=resolution, origin=origin, negate=negate, mode=mode) + extra
 
@@ -58,6 +68,27 @@ TINY = [[0, 0, 0, 0],
 write("tiny.pgm", pgm(TINY))
 write("tiny.yaml", nav2("tiny.pgm"))
 write("tiny_negate.yaml", nav2("tiny.pgm", negate=1))
+
+# The same image as an uncompressed 24-bit BMP: the same cells as tiny.pgm.
+write("tiny.bmp", bmp(TINY))
+write("tiny_bmp.yaml", nav2("tiny.bmp"))
+
+# A keepout mask as nav2's keepout filter reads one (nav2_bringup's depot_keepout.yaml: trinary,
+# free_thresh 0.25): black is keepout (100); white and the 205 gray (occ 0.196 < 0.25) are free.
+KEEPOUT = [[254, 254, 0, 0, 254],
+           [254, 205, 0, 0, 254],
+           [205, 205, 254, 254, 254]]
+write("keepout_mask.pgm", pgm(KEEPOUT))
+write("keepout_mask.yaml", "image: keepout_mask.pgm\nmode: trinary\nresolution: 0.05\norigin: [0.0, 0.0, 0]\n"
+      "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n")
+
+# A speed mask as nav2's speed filter reads one (depot_speed.yaml: scale, thresholds 0 and 1):
+# cell = rint((1 - v/255) * 100), so 254 -> 0, 205 -> 20, 191 -> 25, 127 -> 50, 0 -> 100; the
+# filter then reads a cell as a speed limit (a percentage, or value * multiplier + base).
+write("speed_mask.pgm", pgm([[254, 205, 191, 127, 0],
+                              [255, 254, 205, 127, 127]]))
+write("speed_mask.yaml", "image: speed_mask.pgm\nmode: scale\nresolution: 0.05\norigin: [0.0, 0.0, 0]\n"
+      "negate: 0\noccupied_thresh: 1.0\nfree_thresh: 0.0\n")
 
 # Raw mode keeps 0..100, everything else is unknown.
 write("raw.pgm", pgm([[0, 50, 100, 101, 255]]))

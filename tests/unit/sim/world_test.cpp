@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include "support/expect_error.hpp"
-#include <unistd.h>
 
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/sim/world.hpp>
@@ -20,8 +19,6 @@ using ctxsar::sim::World;
 namespace {
 
 const fs::path kWorlds = fs::path(CTXSAR_TEST_DATA_DIR) / "worlds";
-const fs::path kDepot = fs::path(CTXSAR_CONFORMANCE_DIR) / "nav2" / "bringup_maps";
-
 using ctxsar::testing::contains;
 using ctxsar::testing::inputError;
 
@@ -30,29 +27,6 @@ int count(const World& w, std::int8_t value) {
   for (auto v : w.walls().data) n += v == value;
   return n;
 }
-
-/// A folder of its own under the test temp dir, removed at the end.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::path(::testing::TempDir()) /
-              ("ctxsar_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name) << text;
-    return path_ / name;
-  }
-
- private:
-  fs::path path_;
-};
 
 }  // namespace
 
@@ -134,52 +108,6 @@ TEST(World, WallsAsTheePathOfANav2MapAndNothingOptional) {
   EXPECT_FALSE(w.terrain().height || w.terrain().roughness || w.terrain().holes);
   EXPECT_DOUBLE_EQ(w.groundHeightAt(5.0, 5.0), 0.0);
   EXPECT_FALSE(w.isHoleAt(25.5, 5.5));
-}
-
-// A world built on nav2's depot map, referenced by a relative path from a YAML written here.
-TEST(World, BuiltOnTheNav2DepotMap) {
-  const TempDir dir("depot_world");
-  const std::string rel = fs::relative(kDepot, dir.path()).string();
-  ASSERT_FALSE(fs::path(rel).is_absolute());
-  const fs::path by_path =
-      dir.write("world.yaml", "walls: " + rel +
-                                  "/depot.yaml\n"
-                                  "victims:\n  - {pos: [10.0, 7.0], z: 0.5}\n"
-                                  "comm_stations:\n  - {pos: [5.0, 5.0], range_m: 20.0}\n"
-                                  "start: [5.0, 5.0, 0.0]\n");
-  const World w = World::load(by_path);
-  EXPECT_EQ(w.geometry().width, 604);
-  EXPECT_EQ(w.geometry().height, 307);
-  EXPECT_DOUBLE_EQ(w.geometry().resolution_m, 0.05);
-  // depot.yaml's free_thresh 0.25 makes its 205 gray free: no outside cell.
-  EXPECT_EQ(count(w, 100), 5947);
-  EXPECT_EQ(count(w, -1), 0);
-  EXPECT_TRUE(w.isWallAt(1.425, 0.125));
-  EXPECT_TRUE(w.isFloorAt(5.0, 5.0));
-
-  // The same image with the keys inline and free_thresh 0.196: the 8894 gray-205 pixels are
-  // now outside the world.
-  const fs::path inline_keys =
-      dir.write("inline.yaml", "walls:\n  image: " + rel +
-                                   "/depot.pgm\n"
-                                   "  resolution: 0.05\n  origin: [0.0, 0.0, 0]\n  negate: 0\n"
-                                   "  occupied_thresh: 0.65\n  free_thresh: 0.196\n"
-                                   "start: [5.0, 5.0, 0.0]\n");
-  const World w2 = World::load(inline_keys);
-  EXPECT_EQ(count(w2, -1), 8894);
-  EXPECT_EQ(count(w2, 100), 5947);
-  EXPECT_TRUE(w2.isOutsideAt(0.025, 0.025));
-
-  // A start in one of those outside cells is rejected.
-  const fs::path outside =
-      dir.write("outside.yaml", "walls:\n  image: " + rel +
-                                    "/depot.pgm\n"
-                                    "  resolution: 0.05\n  origin: [0.0, 0.0, 0]\n  negate: 0\n"
-                                    "  occupied_thresh: 0.65\n  free_thresh: 0.196\n"
-                                    "start: [0.025, 0.025, 0.0]\n");
-  const InputError e = inputError([&] { World::load(outside); });
-  EXPECT_EQ(e.line(), 8);
-  EXPECT_TRUE(contains(e.what(), "outside the world")) << e.what();
 }
 
 // Every file of tests/data/worlds/bad (listed in expected.tsv with the line and a phrase).

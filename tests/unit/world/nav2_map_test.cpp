@@ -6,7 +6,6 @@
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/world/nav2_map.hpp>
 #include <filesystem>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -19,18 +18,11 @@ using ctxsar::world::OccupancyGrid;
 
 namespace {
 
-const fs::path kNav2 = fs::path(CTXSAR_CONFORMANCE_DIR) / "nav2";
 const fs::path kMaps = fs::path(CTXSAR_TEST_DATA_DIR) / "maps";
+const fs::path kNav2TestMap = kMaps / "nav2_testmap";
 
 std::vector<int> cells(const OccupancyGrid& g) { return {g.data.begin(), g.data.end()}; }
 
-std::map<int, int> histogram(const OccupancyGrid& g) {
-  std::map<int, int> h;
-  for (auto v : g.data) ++h[v];
-  return h;
-}
-
-/// Runs f, expects an InputError, and returns it.
 using ctxsar::testing::contains;
 using ctxsar::testing::inputError;
 
@@ -48,12 +40,12 @@ const std::vector<int> kTestMapCells = {0,   0,   0,   0,   0, 0, 0,   0,   0,  
 
 }  // namespace
 
-// ---- conformance: nav2's own test map and the maps nav2 ships ----
+// ---- nav2_map_server's own test map (a copy in tests/data/maps/nav2_testmap, NOTICE) ----
 
-TEST(Nav2MapConformance, TestMapPngGivesNav2sCells) {
-  const fs::path yaml = kNav2 / "map_server_test" / "testmap.yaml";
+TEST(Nav2TestMap, TestMapPngGivesNav2sCells) {
+  const fs::path yaml = kNav2TestMap / "testmap.yaml";
   const auto meta = loadNav2MapMetadata(yaml);
-  EXPECT_EQ(meta.image, (kNav2 / "map_server_test" / "testmap.png").lexically_normal());
+  EXPECT_EQ(meta.image, (kNav2TestMap / "testmap.png").lexically_normal());
   EXPECT_EQ(meta.mode, MapMode::Trinary);
   EXPECT_FALSE(meta.negate);
 
@@ -67,10 +59,10 @@ TEST(Nav2MapConformance, TestMapPngGivesNav2sCells) {
   EXPECT_EQ(cells(g), kTestMapCells);
 }
 
-TEST(Nav2MapConformance, PgmAndBmpVariantsGiveTheSameCells) {
+TEST(Nav2TestMap, PgmAndBmpVariantsGiveTheSameCells) {
   for (const char* image : {"testmap.pgm", "testmap.bmp"}) {
-    auto meta = loadNav2MapMetadata(kNav2 / "map_server_test" / "testmap.yaml");
-    meta.image = kNav2 / "map_server_test" / image;
+    auto meta = loadNav2MapMetadata(kNav2TestMap / "testmap.yaml");
+    meta.image = kNav2TestMap / image;
     const OccupancyGrid g = ctxsar::world::decodeNav2Map(meta);
     EXPECT_EQ(g.geometry.width, 10) << image;
     EXPECT_EQ(g.geometry.height, 10) << image;
@@ -78,61 +70,13 @@ TEST(Nav2MapConformance, PgmAndBmpVariantsGiveTheSameCells) {
   }
 }
 
-TEST(Nav2MapConformance, InvalidImageNamesTheMissingImage) {
-  const fs::path yaml = kNav2 / "map_server_test" / "invalid_image.yaml";
+TEST(Nav2TestMap, InvalidImageNamesTheMissingImage) {
+  const fs::path yaml = kNav2TestMap / "invalid_image.yaml";
   const InputError e = inputError([&] { loadNav2Map(yaml); });
   EXPECT_EQ(e.file(), yaml.string());
   EXPECT_EQ(e.line(), 1);  // the `image:` key
   EXPECT_TRUE(contains(e.what(), "invalid.png")) << e.what();
   EXPECT_TRUE(contains(e.what(), "does not exist")) << e.what();
-}
-
-// Counts computed independently with python3 from the PGM bytes (occ = 1 - v/255, strict
-// thresholds of each YAML).
-TEST(Nav2MapConformance, DepotLoads) {
-  const OccupancyGrid g = loadNav2Map(kNav2 / "bringup_maps" / "depot.yaml");
-  EXPECT_EQ(g.geometry.width, 604);
-  EXPECT_EQ(g.geometry.height, 307);
-  EXPECT_DOUBLE_EQ(g.geometry.resolution_m, 0.05);
-  // free_thresh 0.25 makes the 205 gray (occ 0.196) free: depot has no unknown cell.
-  EXPECT_EQ(histogram(g), (std::map<int, int>{{0, 179481}, {100, 5947}}));
-}
-
-TEST(Nav2MapConformance, WarehouseLoads) {
-  const OccupancyGrid g = loadNav2Map(kNav2 / "bringup_maps" / "warehouse.yaml");
-  EXPECT_EQ(g.geometry.width, 1006);
-  EXPECT_EQ(g.geometry.height, 1674);
-  EXPECT_DOUBLE_EQ(g.geometry.resolution_m, 0.03);
-  EXPECT_DOUBLE_EQ(g.geometry.origin_x_m, -15.1);
-  EXPECT_DOUBLE_EQ(g.geometry.origin_y_m, -25.0);
-  EXPECT_EQ(histogram(g), (std::map<int, int>{{-1, 230801}, {0, 1422292}, {100, 30951}}));
-}
-
-TEST(Nav2MapConformance, Tb3SandboxWithoutModeKeyIsTrinary) {
-  const fs::path yaml = kNav2 / "bringup_maps" / "tb3_sandbox.yaml";
-  EXPECT_EQ(loadNav2MapMetadata(yaml).mode, MapMode::Trinary);
-  const OccupancyGrid g = loadNav2Map(yaml);
-  EXPECT_EQ(g.geometry.width, 384);
-  EXPECT_EQ(g.geometry.height, 384);
-  EXPECT_DOUBLE_EQ(g.geometry.origin_x_m, -10.0);
-  EXPECT_EQ(histogram(g), (std::map<int, int>{{-1, 138683}, {0, 7903}, {100, 870}}));
-}
-
-TEST(Nav2MapConformance, KeepoutMasksLoad) {
-  EXPECT_EQ(histogram(loadNav2Map(kNav2 / "bringup_maps" / "depot_keepout.yaml")),
-            (std::map<int, int>{{0, 154215}, {100, 31213}}));
-  EXPECT_EQ(histogram(loadNav2Map(kNav2 / "bringup_maps" / "warehouse_keepout.yaml")),
-            (std::map<int, int>{{-1, 229037}, {0, 1388265}, {100, 66742}}));
-}
-
-TEST(Nav2MapConformance, SpeedMasksDecodeInScaleMode) {
-  const fs::path yaml = kNav2 / "bringup_maps" / "depot_speed.yaml";
-  EXPECT_EQ(loadNav2MapMetadata(yaml).mode, MapMode::Scale);
-  // Thresholds 0 and 1: cell = rint((1 - v/255) * 100): 254 -> 0, 205 -> 20, 191 -> 25, 127 -> 50.
-  EXPECT_EQ(histogram(loadNav2Map(yaml)),
-            (std::map<int, int>{{0, 123746}, {20, 4228}, {25, 25017}, {50, 28702}, {100, 3735}}));
-  EXPECT_EQ(histogram(loadNav2Map(kNav2 / "bringup_maps" / "warehouse_speed.yaml")),
-            (std::map<int, int>{{0, 1354817}, {20, 299780}, {100, 29447}}));
 }
 
 // ---- decoding rules on small maps ----
@@ -144,6 +88,35 @@ TEST(Nav2MapDecoding, RowsAreFlippedSoCellZeroIsTheLowerLeftPixel) {
   EXPECT_EQ(cells(g), (std::vector<int>{100, 0, 0, 0, -1, -1, -1, -1, 100, 100, 100, 100}));
   EXPECT_EQ(g.at({0, 0}), OccupancyGrid::kOccupied);
   EXPECT_EQ(g.at({1, 0}), OccupancyGrid::kFree);
+}
+
+TEST(Nav2MapDecoding, AnUncompressedBmpGivesTheSameCellsAsThePgm) {
+  // tiny.bmp is tiny.pgm saved as a 24-bit BI_RGB BMP (rows stored bottom-up, padded to 4 bytes).
+  const OccupancyGrid bmp = loadNav2Map(kMaps / "tiny_bmp.yaml");
+  EXPECT_EQ(bmp.geometry.width, 4);
+  EXPECT_EQ(bmp.geometry.height, 3);
+  EXPECT_EQ(cells(bmp), cells(loadNav2Map(kMaps / "tiny.yaml")));
+}
+
+// Masks as nav2's costmap filters read them (nav2_bringup's depot_keepout.yaml, depot_speed.yaml).
+TEST(Nav2MapDecoding, AKeepoutMaskMarksItsBlackCellsOccupied) {
+  const OccupancyGrid g = loadNav2Map(kMaps / "keepout_mask.yaml");
+  ASSERT_EQ(g.geometry.width, 5);
+  ASSERT_EQ(g.geometry.height, 3);
+  EXPECT_DOUBLE_EQ(g.geometry.resolution_m, 0.05);
+  // free_thresh 0.25 makes the 205 gray (occ 0.196) free: a mask has no unknown cell.
+  EXPECT_EQ(cells(g), (std::vector<int>{0, 0, 0, 0, 0,  //
+                                        0, 0, 100, 100, 0,  //
+                                        0, 0, 100, 100, 0}));
+}
+
+TEST(Nav2MapDecoding, ASpeedMaskDecodesInScaleModeToPercentages) {
+  const fs::path yaml = kMaps / "speed_mask.yaml";
+  EXPECT_EQ(loadNav2MapMetadata(yaml).mode, MapMode::Scale);
+  // Thresholds 0 and 1: cell = rint((1 - v/255) * 100); white (occ 0) is not below free_thresh 0
+  // and black (occ 1) is not above occupied_thresh 1, so both are scaled too.
+  EXPECT_EQ(cells(loadNav2Map(yaml)), (std::vector<int>{0, 0, 20, 50, 50,  //
+                                                        0, 20, 25, 50, 100}));
 }
 
 TEST(Nav2MapDecoding, ThresholdsAreStrict) {
