@@ -155,3 +155,8 @@ ctxsar_cli_test(run_bad_rules 2 ARGS run --world tests/data/worlds/small --rules
 
 # ctxsar run --listen: the Prolog server binds loopback only (docs/live.md).
 ctxsar_cli_test(listen_refuses_non_loopback 2 ARGS run --listen 0.0.0.0:0 STDERR_HAS "loopback")
+
+# README's command-line reference against every subcommand's --help (subcommands, long options).
+ctxsar_test(cli_readme_reference_test SOURCES readme_reference_test.cpp)
+target_compile_definitions(cli_readme_reference_test PRIVATE CTXSAR_BINARY="$<TARGET_FILE:ctxsar>")
+add_dependencies(cli_readme_reference_test ctxsar)
