@@ -126,7 +126,7 @@ TEST_F(MissionTest, TheDecisionsReachTheModulesOneStepLater) {
   }
   EXPECT_EQ(m.contextSource().snapshot()->time_s, records.back().snapshot->time_s);
   // context.pl's zone rules change the speed over a mission on this world.
-  EXPECT_GE(speeds.size(), 1u);
+  EXPECT_GE(speeds.size(), 2u) << "max_speed never changed";
 }
 
 TEST_F(MissionTest, AStalledSnapshotPutsTheFinePlannerOnTheNavigator) {
