@@ -30,14 +30,10 @@ PhotoModel::PhotoModel(PhotoModelOptions o) : options_(o) {
           "resolution_exponent", o.resolution_exponent, "finite and > 0");
 }
 
-double PhotoModel::successProbability(double occlusion, double victim_z_m, double distance_m,
-                                      int distinct_viewpoints) const {
+double PhotoModel::shotProbability(double victim_z_m, double distance_m) const {
   const auto& o = options_;
-  if (!std::isfinite(occlusion) || !std::isfinite(victim_z_m) || !std::isfinite(distance_m))
-    return 0.0;
-  occlusion = std::clamp(occlusion, 0.0, 1.0);
+  if (!std::isfinite(victim_z_m) || !std::isfinite(distance_m)) return 0.0;
   distance_m = std::max(0.0, distance_m);
-  const int k = std::max(1, distinct_viewpoints);
   const double p_res =
       1.0 / (1.0 + std::pow(distance_m / o.half_resolution_range_m, o.resolution_exponent));
   const double angle = std::fabs(std::atan2(victim_z_m - o.camera_height_m, distance_m));
@@ -45,8 +41,18 @@ double PhotoModel::successProbability(double occlusion, double victim_z_m, doubl
       angle <= o.vertical_half_fov_rad
           ? 1.0
           : std::exp(-(angle - o.vertical_half_fov_rad) / o.elevation_falloff_rad);
-  const double p_visible = 1.0 - std::pow(occlusion, k);
-  return std::clamp(o.max_success * p_res * p_elev * p_visible, 0.0, 1.0);
+  return std::clamp(o.max_success * p_res * p_elev, 0.0, 1.0);
+}
+
+double PhotoModel::expectedSuccess(double q, double occlusion, int distinct_viewpoints) {
+  if (!std::isfinite(q) || !std::isfinite(occlusion)) return 0.0;
+  q = std::clamp(q, 0.0, 1.0);
+  occlusion = std::clamp(occlusion, 0.0, 1.0);
+  return 1.0 - std::pow(1.0 - q * (1.0 - occlusion), std::max(0, distinct_viewpoints));
+}
+
+double VictimPhotos::angleBetween(double a, double b) {
+  return std::fabs(std::remainder(a - b, 2.0 * M_PI));
 }
 
 }  // namespace ctxsar::sim

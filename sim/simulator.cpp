@@ -165,7 +165,7 @@ struct Simulator::Impl {
   int next_fp_id = 0;
   std::map<int, Point3d> false_positives;  // id -> where the phantom is
   std::set<int> reported_victims;
-  std::map<int, std::vector<double>> viewpoints;  // target id -> bearings (target to robot)
+  std::map<int, VictimPhotos> photos;  // target id -> its viewpoints so far
   StepOutput out;
 
   Impl(const World& w, SimOptions opt, std::uint64_t seed, std::vector<SimEvent> injected)
@@ -859,18 +859,19 @@ PhotoResult Simulator::takePhoto(int id) {
   r.distance_m = std::hypot(tx - m.pose.x_m, ty - m.pose.y_m);
   r.in_view =
       r.distance_m <= m.o.photo_max_range_m && m.lineOfSight(m.pose.x_m, m.pose.y_m, tx, ty);
-  auto& views = m.viewpoints[id];
+  auto& photos = m.photos[id];
+  const auto u01 = [&m] { return m.uniform(m.rng); };
   if (r.in_view) {
     const double bearing = std::atan2(m.pose.y_m - ty, m.pose.x_m - tx);
-    const bool distinct = std::all_of(views.begin(), views.end(), [&](double b) {
-      return std::fabs(wrap(b - bearing)) >= m.o.viewpoint_separation_rad;
-    });
-    if (distinct) views.push_back(bearing);
+    // A false positive shows nothing: its shots have chance 0, whatever the viewpoint.
+    const double q = is_victim ? m.photo.shotProbability(tz, r.distance_m) : 0.0;
+    const PhotoShot shot = photos.shoot(bearing, q, occ, m.o.viewpoint_separation_rad, u01);
+    r.probability = shot.probability;
+    r.shows_victim = shot.shows_victim;
+  } else {
+    u01();  // the shot's draw, so that a photo out of view does not shift later draws
   }
-  r.distinct_viewpoints = static_cast<int>(views.size());
-  if (r.in_view && is_victim)
-    r.probability = m.photo.successProbability(occ, tz, r.distance_m, r.distinct_viewpoints);
-  r.shows_victim = m.uniform(m.rng) < r.probability;
+  r.distinct_viewpoints = photos.distinctViewpoints();
   return r;
 }
 

@@ -2,8 +2,9 @@
 /// @file
 /// How likely a photo of a victim is to show it to the human operator (DESIGN §4, paper §5.2:
 /// "the photo did not allow any detection, because the victim was occluded or elevated over the
-/// ground"). Pure function of the geometry; docs/simulation.md gives the formula and the
-/// rationale of every constant.
+/// ground"). docs/simulation.md gives the model and the rationale of every constant.
+
+#include <vector>
 
 namespace ctxsar::sim {
 
@@ -18,31 +19,93 @@ struct PhotoModelOptions {
   double resolution_exponent = 4.0;      ///< sharpness of the resolution fall-off
 };
 
-/// Success probability of one photo given everything photographed of the victim so far.
-/// Immutable; thread-safe.
+/// The chance that photos show a victim to the operator. Immutable; thread-safe.
 ///
-///   p = max_success · p_res(d) · p_elev(z, d) · (1 − occlusion^k)
-///   p_res(d)     = 1 / (1 + (d / half_resolution_range_m)^resolution_exponent)
-///   angle        = atan2(z − camera_height_m, d)   (how far above the camera's axis it is)
-///   p_elev       = 1 if |angle| <= vertical_half_fov_rad,
-///                  else exp(−(|angle| − vertical_half_fov_rad) / elevation_falloff_rad)
+/// Two things must hold for a photo to show a victim:
+///  - its **viewpoint sees past the occlusion**: each distinct viewpoint of a victim is drawn once,
+///    and for good, with chance 1 − occlusion (the rubble in the way does not move between shots);
+///  - the **shot** itself works, with chance q = shotProbability(z, d):
 ///
-/// with d the horizontal distance (m), z the victim's height above the ground (m), k >= 1 the
-/// number of distinct viewpoints (this photo included): each viewpoint is occluded
-/// independently with probability `occlusion`, and the operator looks at all the photos.
+///   q        = max_success · p_res(d) · p_elev(z, d)
+///   p_res(d) = 1 / (1 + (d / half_resolution_range_m)^resolution_exponent)
+///   angle    = atan2(z − camera_height_m, d)   (how far above the camera's axis it is)
+///   p_elev   = 1 if |angle| <= vertical_half_fov_rad,
+///              else exp(−(|angle| − vertical_half_fov_rad) / elevation_falloff_rad)
+///
+/// with d the horizontal distance (m) and z the victim's height above the ground (m). So one shot
+/// from each of k distinct viewpoints at equal q photographs the victim with chance
+/// expectedSuccess(q, o, k) = 1 − (1 − q(1 − o))^k; a repeated viewpoint gives a new chance only
+/// at q, never past the occlusion (VictimPhotos draws exactly this).
 class PhotoModel {
  public:
   /// Throws ctxsar::LogicError naming the first option that is not finite or out of range.
   explicit PhotoModel(PhotoModelOptions options = {});
 
-  /// In [0, 1]. occlusion is clamped to [0, 1], distance_m to >= 0, distinct_viewpoints to >= 1.
-  double successProbability(double occlusion, double victim_z_m, double distance_m,
-                            int distinct_viewpoints) const;
+  /// q in [0, 1]: resolution, elevation and framing of one shot. distance_m is clamped to >= 0;
+  /// a non-finite argument gives 0.
+  double shotProbability(double victim_z_m, double distance_m) const;
+
+  /// 1 − (1 − q(1 − occlusion))^k: the chance that one shot from each of k distinct viewpoints,
+  /// each at shot chance q, shows the victim. occlusion and q are clamped to [0, 1], k to >= 0.
+  static double expectedSuccess(double q, double occlusion, int distinct_viewpoints);
 
   const PhotoModelOptions& options() const { return options_; }
 
  private:
   PhotoModelOptions options_;
+};
+
+/// One shot's outcome (VictimPhotos::shoot).
+struct PhotoShot {
+  bool shows_victim = false;
+  /// The chance this shot had: q where its viewpoint sees past the occlusion, else 0.
+  double probability = 0.0;
+  int distinct_viewpoints = 0;  ///< of this target so far, this shot's included
+  bool new_viewpoint = false;   ///< this shot opened a viewpoint
+};
+
+/// The viewpoints a target has been photographed from, each with its once-and-for-all draw of
+/// whether it sees past the occlusion. A value type, one per target; not thread-safe.
+class VictimPhotos {
+ public:
+  /// A shot from `bearing_rad` (target to camera) at shot chance q of a target with `occlusion`.
+  /// A bearing within `separation_rad` of an earlier viewpoint is that viewpoint again; otherwise
+  /// a new viewpoint is opened and draws, once, whether it sees past the occlusion (chance
+  /// 1 − occlusion). The shot then succeeds with chance q if its viewpoint sees past. Draws
+  /// `u01()` (uniform in [0, 1)) once for a new viewpoint, then once for the shot.
+  template <class Uniform01>
+  PhotoShot shoot(double bearing_rad, double q, double occlusion, double separation_rad,
+                  Uniform01&& u01) {
+    PhotoShot r;
+    const Viewpoint* at = nullptr;
+    for (const auto& v : views_) {
+      if (angleBetween(v.bearing_rad, bearing_rad) < separation_rad) {
+        at = &v;
+        break;
+      }
+    }
+    if (!at) {
+      const bool clear = u01() >= occlusion;
+      views_.push_back({bearing_rad, clear});
+      at = &views_.back();
+      r.new_viewpoint = true;
+    }
+    r.distinct_viewpoints = static_cast<int>(views_.size());
+    r.probability = at->sees_past_occlusion ? q : 0.0;
+    r.shows_victim = u01() < r.probability;
+    return r;
+  }
+
+  int distinctViewpoints() const { return static_cast<int>(views_.size()); }
+
+ private:
+  struct Viewpoint {
+    double bearing_rad;
+    bool sees_past_occlusion;
+  };
+  /// |a − b| wrapped to [0, π].
+  static double angleBetween(double a, double b);
+  std::vector<Viewpoint> views_;
 };
 
 }  // namespace ctxsar::sim

@@ -321,23 +321,60 @@ TEST(Simulator, AStalledRobotEscapesByManoeuvringNotByPushing) {
   EXPECT_GT(coarse_timeouts, 150);  // pushing for 60 s: unsolvable
 }
 
-TEST(PhotoModel, SuccessRisesWithViewpointsAndElevatedVictimsNeedDistance) {
+TEST(PhotoModel, ElevatedVictimsNeedDistanceAndViewpointsHelpOnlyPastTheOcclusion) {
   const PhotoModel m;
-  const double p1 = m.successProbability(0.7, 0.0, 2.0, 1);
-  const double p2 = m.successProbability(0.7, 0.0, 2.0, 2);
-  const double p3 = m.successProbability(0.7, 0.0, 2.0, 3);
-  EXPECT_LT(p1, p2);
-  EXPECT_LT(p2, p3);
   // An elevated victim (2 m): too close it is out of the frame; far, resolution drops.
-  const double near = m.successProbability(0.0, 2.0, 1.0, 1);
-  const double mid = m.successProbability(0.0, 2.0, 4.5, 1);
-  const double far = m.successProbability(0.0, 2.0, 15.0, 1);
+  const double near = m.shotProbability(2.0, 1.0);
+  const double mid = m.shotProbability(2.0, 4.5);
+  const double far = m.shotProbability(2.0, 15.0);
   EXPECT_LT(near, 0.3);
   EXPECT_GT(mid, 0.8);
   EXPECT_LT(far, mid / 2);
-  EXPECT_LT(m.successProbability(0.0, 2.0, 2.0, 1), mid);
-  EXPECT_EQ(m.successProbability(1.0, 0.0, 2.0, 5), 0.0);
+  EXPECT_LT(m.shotProbability(2.0, 2.0), mid);
+  EXPECT_NEAR(m.shotProbability(0.5, 0.0), 0.95, 1e-12);  // max_success, at the camera's height
+  // docs/simulation.md's example: occlusion 0.7 at 2 m, one shot from each of k viewpoints.
+  const double q = m.shotProbability(0.0, 2.0);
+  EXPECT_NEAR(PhotoModel::expectedSuccess(q, 0.7, 1), 0.28, 0.005);
+  EXPECT_NEAR(PhotoModel::expectedSuccess(q, 0.7, 2), 0.49, 0.005);
+  EXPECT_NEAR(PhotoModel::expectedSuccess(q, 0.7, 3), 0.63, 0.005);
+  EXPECT_EQ(PhotoModel::expectedSuccess(q, 1.0, 5), 0.0);
+  EXPECT_EQ(PhotoModel::expectedSuccess(q, 0.3, 0), 0.0);
   EXPECT_THROW(PhotoModel(PhotoModelOptions{.max_success = 1.5}), LogicError);
+}
+
+// 10^5 simulated victims per case, each shot once from each of k distinct viewpoints (30 deg
+// apart and more), through the VictimPhotos the simulator's takePhoto() uses: the share
+// photographed matches 1 - (1 - q(1 - o))^k within 3 standard errors. Shots repeated from one
+// viewpoint give a new chance only at q: (1 - o)(1 - (1 - q)^k).
+TEST(PhotoModel, VictimPhotosDrawTheModelsFormula) {
+  constexpr int kVictims = 100000;
+  constexpr double kSeparation = 30.0 * M_PI / 180.0;
+  constexpr double q = 0.8;
+  std::mt19937_64 rng(20090101);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const auto u01 = [&] { return uniform(rng); };
+  for (const double occlusion : {0.2, 0.5, 0.7}) {
+    for (int k = 1; k <= 4; ++k) {
+      for (const bool distinct : {true, false}) {
+        int photographed = 0;
+        for (int v = 0; v < kVictims; ++v) {
+          VictimPhotos photos;
+          bool shown = false;
+          for (int shot = 0; shot < k; ++shot) {
+            const double bearing = distinct ? shot * 1.0 : 0.01 * shot;  // 57 deg apart, or one place
+            shown |= photos.shoot(bearing, q, occlusion, kSeparation, u01).shows_victim;
+          }
+          EXPECT_EQ(photos.distinctViewpoints(), distinct ? k : 1);
+          photographed += shown;
+        }
+        const double expected = distinct ? PhotoModel::expectedSuccess(q, occlusion, k)
+                                         : (1.0 - occlusion) * (1.0 - std::pow(1.0 - q, k));
+        const double se = std::sqrt(expected * (1.0 - expected) / kVictims);
+        EXPECT_NEAR(static_cast<double>(photographed) / kVictims, expected, 3.0 * se)
+            << "occlusion " << occlusion << ", k " << k << (distinct ? " viewpoints" : " shots from one viewpoint");
+      }
+    }
+  }
 }
 
 TEST(Simulator, PhotosCountDistinctViewpoints) {
@@ -361,7 +398,13 @@ TEST(Simulator, PhotosCountDistinctViewpoints) {
   for (int k = 0; k < 20; ++k) sim.step({1.0, 0.0});  // 2 m up
   const auto b = sim.takePhoto(0);
   EXPECT_EQ(b.distinct_viewpoints, 2);
-  EXPECT_GT(b.probability, a.probability);
+  // Each shot has the shot chance q where its viewpoint sees past the occlusion, else 0.
+  const PhotoModel model(o.photo);
+  for (const auto& shot : {a, b}) {
+    EXPECT_TRUE(shot.probability == 0.0 ||
+                std::fabs(shot.probability - model.shotProbability(0.0, shot.distance_m)) < 1e-12)
+        << shot.probability;
+  }
 }
 
 TEST(Simulator, VictimSensorFindsVictimsWithStableIdsAndFalsePositivesInClutter) {
@@ -379,8 +422,11 @@ TEST(Simulator, VictimSensorFindsVictimsWithStableIdsAndFalsePositivesInClutter)
       for (const auto& d : sim.step({0.0, 0.0}).detections) {
         if (d.id == 0) {
           ++true_hits;
-          EXPECT_NEAR(d.x_m, 6.0, 1.0);
-          EXPECT_NEAR(d.y_m, 5.5, 1.0);
+          // Within 5 standard deviations of the noise at the sensor's range (2x the nominal):
+          // hundreds of detections, so a 4-sigma error is expected now and then.
+          const double bound = 5.0 * 2.0 * o.victim_pos_noise_std_m;
+          EXPECT_NEAR(d.x_m, 6.0, bound);
+          EXPECT_NEAR(d.y_m, 5.5, bound);
         } else {
           EXPECT_GE(d.id, 1);
           EXPECT_FALSE(sim.isTrueVictim(d.id));
