@@ -13,7 +13,7 @@ namespace ctxsar::testing {
 
 /// The folder of another project's files, under CTXSAR_CONFORMANCE_DIR.
 inline std::filesystem::path conformanceDir(const char* project) {
-  return std::filesystem::path(CTXSAR_CONFORMANCE_DIR) / project;
+  return (std::filesystem::path(CTXSAR_CONFORMANCE_DIR) / project).lexically_normal();
 }
 
 /// A fixture whose tests are skipped when `Project::kFolder` is missing under
