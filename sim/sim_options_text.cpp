@@ -1,9 +1,9 @@
 #include <ctxsar/sim/sim_options_text.hpp>
 
 #include <ctxsar/core/error.hpp>
+#include <ctxsar/core/option_text.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -101,22 +101,6 @@ const Field* find(std::string_view key) {
   return nullptr;
 }
 
-/// Levenshtein distance, for "did you mean".
-std::size_t editDistance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
 [[noreturn]] void bad(std::string_view text, const std::string& what) {
   throw InputError("", 0, "--sim " + std::string(text) + ": " + what);
 }
@@ -133,40 +117,24 @@ const std::vector<std::string>& simOptionKeys() {
 }
 
 void parseSimOverride(std::string_view text, SimOverrides& into) {
-  const std::size_t eq = text.find('=');
-  if (eq == std::string_view::npos || eq == 0 || eq + 1 == text.size())
-    bad(text, "expected KEY=VALUE, e.g. laser_beams=181 (keys: docs/simulation.md)");
-  const std::string_view key = text.substr(0, eq), value = text.substr(eq + 1);
+  const auto kv = splitKeyValue(text);
+  if (!kv) bad(text, "expected KEY=VALUE, e.g. laser_beams=181 (keys: docs/simulation.md)");
+  const auto [key, value] = *kv;
   const Field* f = find(key);
   if (f == nullptr) {
     if (key == "dt_s") bad(text, "the simulator's step is the mission's S step, not a --sim key");
     if (key == "hazard_scale") bad(text, "use --hazard-scale");
-    std::string nearest;
-    std::size_t best = std::numeric_limits<std::size_t>::max();
-    for (const Field& g : kFields) {
-      const std::size_t d = editDistance(key, g.key);
-      if (d < best) best = d, nearest = g.key;
-    }
     std::string msg = "unknown simulator constant '" + std::string(key) + "'";
-    if (best <= 3) msg += " (did you mean " + nearest + "?)";
+    if (const auto nearest = nearestKey(key, simOptionKeys())) msg += " (did you mean " + *nearest + "?)";
     bad(text, msg + "; the keys are SimOptions' fields, listed in docs/simulation.md");
   }
-  double v = 0.0;
-  const char* const end = value.data() + value.size();
-  if (f->integer != nullptr) {
-    long long n = 0;
-    const auto r = std::from_chars(value.data(), end, n);
-    if (r.ec != std::errc() || r.ptr != end || n < std::numeric_limits<int>::min() ||
-        n > std::numeric_limits<int>::max())
-      bad(text, std::string(f->key) + " is a whole number, got '" + std::string(value) + "'");
-    v = static_cast<double>(n);
-  } else {
-    const auto r = std::from_chars(value.data(), end, v);
-    if (r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
-      bad(text, "expected a finite number for " + std::string(f->key) + ", got '" +
-                    std::string(value) + "'");
-  }
-  if (!into.emplace(std::string(key), v).second) bad(text, std::string(f->key) + " is given twice");
+  const auto v = parseOptionNumber(value, f->integer != nullptr);
+  if (!v && f->integer != nullptr)
+    bad(text, std::string(f->key) + " is a whole number, got '" + std::string(value) + "'");
+  if (!v)
+    bad(text, "expected a finite number for " + std::string(f->key) + ", got '" +
+                  std::string(value) + "'");
+  if (!into.emplace(std::string(key), *v).second) bad(text, std::string(f->key) + " is given twice");
 }
 
 void applySimOverrides(const SimOverrides& overrides, SimOptions& options) {

@@ -3,6 +3,7 @@
 // `ctxsar experiment sweep`: the strongest fixed baseline; `ctxsar experiment table`: one table
 // over several experiments (the sensitivity study). docs/experiments.md describes the outputs.
 
+#include "build_info.hpp"
 #include "commands.hpp"
 
 #include <ctxsar/context/prolog_runtime.hpp>
@@ -12,6 +13,7 @@
 #include <ctxsar/experiment/condition_table.hpp>
 #include <ctxsar/experiment/report.hpp>
 #include <ctxsar/experiment/sweep.hpp>
+#include <ctxsar/robot/robot_options_text.hpp>
 #include <ctxsar/sim/sim_options_text.hpp>
 
 #include <signal.h>
@@ -45,7 +47,8 @@ struct ExperimentArgs {
   std::string world, rules_context, rules_free;
   double duration_s = 900.0;
   double hazard_scale = 1.0;
-  std::vector<std::string> sim;  ///< --sim KEY=VALUE
+  std::vector<std::string> sim;    ///< --sim KEY=VALUE
+  std::vector<std::string> robot;  ///< --robot KEY=VALUE
   std::uint64_t seed = 1;
   std::string out = "out/experiment";
   std::string shard;
@@ -119,6 +122,15 @@ sim::SimOverrides checkedSimOverrides(const std::vector<std::string>& args) {
   return overrides;
 }
 
+/// The --robot KEY=VALUE arguments, checked likewise. @throws ctxsar::InputError.
+robot::RobotOverrides checkedRobotOverrides(const std::vector<std::string>& args) {
+  robot::RobotOverrides overrides;
+  for (const std::string& kv : args) robot::parseRobotOverride(kv, overrides);
+  robot::NavigatorOptions checked;
+  robot::applyRobotOverrides(overrides, checked);
+  return overrides;
+}
+
 int runExperiment(const ExperimentArgs& a) {
   experiment::CampaignOptions o;
   o.runs = a.runs;
@@ -131,10 +143,12 @@ int runExperiment(const ExperimentArgs& a) {
   o.duration_s = a.duration_s;
   o.hazard_scale = a.hazard_scale;
   o.sim_overrides = checkedSimOverrides(a.sim);
+  o.robot_overrides = checkedRobotOverrides(a.robot);
   o.first_seed = a.seed;
   o.out_dir = a.out;
   if (!a.shard.empty()) std::tie(o.shard_index, o.shard_count) = experiment::parseShard(a.shard);
   o.executable = selfExecutable();
+  o.build = buildInfo();
   experiment::Campaign campaign(o);  // validates: bad input exits 2 before anything runs
 
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -319,6 +333,11 @@ void registerExperimentCommand(CLI::App& app, Runner& run) {
   e->add_option("--sim", args->sim,
                 "KEY=VALUE: every mission's ctxsar run --sim (a simulator constant, "
                 "docs/simulation.md; repeatable; recorded in campaign.json and the report)")
+      ->allow_extra_args(false);
+  e->add_option("--robot", args->robot,
+                "KEY=VALUE: every mission's ctxsar run --robot (an S module option, the same for "
+                "both systems, docs/navigation.md; repeatable; recorded in campaign.json and the "
+                "report)")
       ->allow_extra_args(false);
   e->add_option("--seed", args->seed, "seed of run 1; run i uses seed S0 + i - 1")
       ->check(kNonNegativeInteger)

@@ -1,5 +1,6 @@
 // ctxsar run: one mission on the simulator (docs/mission.md).
 
+#include "build_info.hpp"
 #include "commands.hpp"
 
 #include <ctxsar/context/prolog_runtime.hpp>
@@ -32,6 +33,7 @@ struct RunArgs {
   std::optional<double> realtime;  ///< default 0, or 1 with --repl / --listen
   double hazard_scale = 1.0;
   std::vector<std::string> sim;  ///< --sim KEY=VALUE, in the order given
+  std::vector<std::string> robot;  ///< --robot KEY=VALUE, in the order given
   std::string out;
   bool repl = false;
   std::string listen;
@@ -97,8 +99,13 @@ int runMission(const RunArgs& a) {
   o.threaded_context = o.realtime > 0.0;  // DESIGN §1: paced runs never block S on R
   o.hazard_scale = a.hazard_scale;
   for (const std::string& kv : a.sim) sim::parseSimOverride(kv, o.sim_overrides);
+  for (const std::string& kv : a.robot) robot::parseRobotOverride(kv, o.robot_overrides);
   o.out_dir = a.out.empty() ? fs::path("out") / ("run-" + std::to_string(a.seed)) : fs::path(a.out);
   o.validate();  // bad options are bad input before Prolog starts
+  // The files the mission reads, hashed before it starts (a missing one is the mission's error).
+  std::vector<fs::path> read = experiment::worldFiles(o.world_dir);
+  if (fs::is_regular_file(o.rules_file)) read.insert(read.begin(), o.rules_file);
+  o.provenance_json = experiment::provenanceJson(buildInfo(), read).dump();
   std::optional<context::ListenAddress> address;
   if (!a.listen.empty()) address = context::ListenAddress::parse(a.listen);
   context::PrologRuntime runtime;
@@ -143,6 +150,12 @@ void registerRunCommand(CLI::App& app, Runner& run) {
                 "KEY=VALUE: a simulator constant other than its documented value, e.g. "
                 "laser_beams=181 or laser_range_m=10 (the keys of docs/simulation.md; repeatable; "
                 "recorded in summary.json's sim_options)")
+      ->allow_extra_args(false);
+  r->add_option("--robot", args->robot,
+                "KEY=VALUE: an S module option, the same for every rule set, e.g. "
+                "navigator.stall_recovery=0 for the paper's robot that does not react to a stall "
+                "(the keys of docs/navigation.md; repeatable; recorded in summary.json's "
+                "robot_options)")
       ->allow_extra_args(false);
   r->add_option("--out", args->out, "output folder (default out/run-<seed>)");
   r->add_flag("--repl", args->repl,

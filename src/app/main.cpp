@@ -1,5 +1,6 @@
 // The ctxsar command: parses arguments, hands over to a subcommand, maps errors to exit codes.
 
+#include "build_info.hpp"
 #include "commands.hpp"
 
 #include <ctxsar/core/error.hpp>
@@ -11,7 +12,10 @@ int main(int argc, char** argv) {
   std::setlocale(LC_ALL, "C");
   CLI::App app{"ctxsar: a context layer for robots (embedded SWI-Prolog rules set module parameters)", "ctxsar"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "ctxsar 0.1.0");
+  const auto build = ctxsar::app::buildInfo();
+  app.set_version_flag("--version", "ctxsar " + build.version + " (commit " + build.commit +
+                                        (build.tree_modified ? ", modified tree" : "") + "; " +
+                                        build.build_type + ", " + build.compiler + ")");
 
   ctxsar::app::Runner run;
   ctxsar::app::registerRulesCommands(app, run);

@@ -1,6 +1,7 @@
 // Running an experiment: one `ctxsar run` child process per mission (docs/experiments.md).
 
 #include <ctxsar/experiment/campaign.hpp>
+#include <ctxsar/experiment/provenance.hpp>
 
 #include "settings_file.hpp"
 
@@ -28,16 +29,24 @@ json settingsJson(const CampaignOptions& o) {
           {"rules_free", normal(o.rules_free)},
           {"duration_s", o.duration_s},
           {"hazard_scale", o.hazard_scale},
-          {"sim_options", o.sim_overrides}};
+          {"sim_options", o.sim_overrides},
+          {"robot_options", o.robot_overrides}};
 }
 
 /// OUT/campaign.json holds the settings that make run folders comparable; a resume with other
 /// settings would mix missions of different experiments.
 void checkOrWriteCampaignFile(const CampaignOptions& o) {
-  // A folder of an older ctxsar has no hazard scale and no simulator constants: its missions
-  // ran at 1 and with the documented ones.
+  // A folder of an older ctxsar has no hazard scale, simulator constants or robot options: its
+  // missions ran at 1 and with the documented ones.
+  // The provenance of the experiment's first start: the build and the SHA-256 of its inputs (each
+  // mission records its own in its summary.json; the report sums them up).
+  std::vector<fs::path> inputs = {o.rules_context, o.rules_free};
+  for (const fs::path& f : worldFiles(o.world)) inputs.push_back(f);
   checkOrWriteSettingsFile(o.out_dir / "campaign.json", settingsJson(o), "an experiment",
-                           {{"hazard_scale", 1.0}, {"sim_options", json::object()}});
+                           {{"hazard_scale", 1.0},
+                            {"sim_options", json::object()},
+                            {"robot_options", json::object()}},
+                           {{"provenance", provenanceJson(o.build, inputs)}});
 }
 
 }  // namespace
@@ -108,8 +117,8 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
     std::vector<std::string> args{"run", "--world", o.world.string(), "--rules", r.rules.string(),
                                   "--duration", exactNumber(o.duration_s), "--hazard-scale",
                                   exactNumber(o.hazard_scale), "--seed", std::to_string(r.seed)};
-    const std::vector<std::string> sim = simArgs(o.sim_overrides);
-    args.insert(args.end(), sim.begin(), sim.end());
+    for (const auto& extra : {simArgs(o.sim_overrides), keyValueArgs("--robot", o.robot_overrides)})
+      args.insert(args.end(), extra.begin(), extra.end());
     jobs.push_back({r.system, r.seed, r.dir, std::move(args)});
   }
   const MissionBatch batch =
@@ -127,6 +136,7 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
   d.settings.duration_s = o.duration_s;
   d.settings.hazard_scale = o.hazard_scale;
   d.settings.sim_overrides = o.sim_overrides;
+  d.settings.robot_overrides = o.robot_overrides;
   if (o.shard_count > 1) {
     d.settings.shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
   }
@@ -190,6 +200,10 @@ ExperimentData mergeExperiments(const std::vector<fs::path>& dirs) {
       if (a.sim_overrides != s.sim_overrides) {
         mismatch("simulator constants (--sim)", keyValuesText(a.sim_overrides),
                  keyValuesText(s.sim_overrides));
+      }
+      if (a.robot_overrides != s.robot_overrides) {
+        mismatch("robot options (--robot)", keyValuesText(a.robot_overrides),
+                 keyValuesText(s.robot_overrides));
       }
     }
     seeds.insert(s.seeds.begin(), s.seeds.end());

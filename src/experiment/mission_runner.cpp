@@ -100,10 +100,11 @@ std::string exactNumber(double x) {
   return buf;
 }
 
-std::vector<std::string> simArgs(const std::map<std::string, double>& sim_overrides) {
+std::vector<std::string> keyValueArgs(const std::string& flag,
+                                      const std::map<std::string, double>& overrides) {
   std::vector<std::string> args;
-  for (const auto& [key, v] : sim_overrides) {
-    args.emplace_back("--sim");
+  for (const auto& [key, v] : overrides) {
+    args.push_back(flag);
     args.push_back(key + "=" + exactNumber(v));
   }
   return args;

@@ -5,6 +5,7 @@
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/core/number_text.hpp>
 #include <ctxsar/experiment/figures.hpp>
+#include <ctxsar/experiment/paired.hpp>
 #include <ctxsar/experiment/stats_json.hpp>
 
 #include <algorithm>
@@ -95,6 +96,92 @@ json runJson(const RunRecord& r) {
           {"fate", r.fate},
           {"distance_m", r.distance_m},
           {"wall_s", r.wall_s}};
+}
+
+/// "0.0123" for p, "< 0.0001" below it.
+std::string pText(double p) { return p < 1e-4 ? std::string("< 0.0001") : fixed(p, 4); }
+
+/// The report's paired section, from pairedJson().
+std::string pairedMarkdown(const json& paired) {
+  std::ostringstream out;
+  out << "## Paired analysis (per seed)\n\n";
+  if (!paired.contains("outcomes")) {
+    out << paired.value("note", std::string("no paired seeds")) << ".\n\n";
+    return out.str();
+  }
+  out << "Both systems ran the same seeds, so each seed is a pair and the per-seed differences "
+         "C − NC are tested: Student's paired t and Wilcoxon's signed-rank test. The primary "
+         "outcome, fixed in advance, is **"
+      << paired["primary"].get<std::string>()
+      << "**; the others are secondary, their p-values Holm-corrected over them. Effects "
+         "with a paired bootstrap 95 % interval (" << kBootstrapSeed << "+k seeds, 10 000 "
+         "resamples); r is the correlation of the two systems' values across seeds.\n\n";
+  out << "| outcome | role | pairs | mean C | mean NC | C − NC (95 % CI) | effect (95 % bootstrap CI) "
+         "| paired t p | Wilcoxon p | Holm p | r |\n|---|---|---:|---:|---:|---|---|---:|---:|---:|---:|\n";
+  for (const auto& [name, o] : paired["outcomes"].items()) {
+    out << "| " << name << " | " << o["role"].get<std::string>() << " | " << o["pairs"].get<int>()
+        << " | " << fixed(o["mean_c"].get<double>(), 2) << " | " << fixed(o["mean_nc"].get<double>(), 2) << " | ";
+    if (!o.contains("paired_t")) {
+      out << o.value("note", std::string()) << " | | | | | |\n";
+      continue;
+    }
+    const json& t = o["paired_t"];
+    out << fixed(t["mean_diff"].get<double>(), 2) << " (" << fixed(t["ci_low"].get<double>(), 2) << ", "
+        << fixed(t["ci_high"].get<double>(), 2) << ") | ";
+    if (o.contains("relative_effect")) {
+      const json& e = o["relative_effect"];
+      out << fixed(100.0 * e["estimate"].get<double>(), 1) << " % (" << fixed(100.0 * e["low"].get<double>(), 1)
+          << ", " << fixed(100.0 * e["high"].get<double>(), 1) << ") | ";
+    } else if (o.contains("difference")) {
+      const json& e = o["difference"];
+      out << fixed(e["estimate"].get<double>(), 2) << " (" << fixed(e["low"].get<double>(), 2) << ", "
+          << fixed(e["high"].get<double>(), 2) << ") | ";
+    } else {
+      out << " | ";
+    }
+    out << pText(t["p"].get<double>()) << " | " << pText(o["wilcoxon"]["p"].get<double>()) << " | "
+        << (o.contains("p_holm") ? pText(o["p_holm"].get<double>()) : std::string("—")) << " | "
+        << (o["correlation"].is_null() ? std::string("n/a") : fixed(o["correlation"].get<double>(), 2)) << " |\n";
+  }
+  out << "\n";
+  if (paired.contains("power")) {
+    const json& p = paired["power"];
+    out << "Power of the paired t-test (α = 0.05) to detect a true difference of "
+        << fixed(100.0 * p["minimal_effect_fraction"].get<double>(), 0) << " % of the context-free mean area ("
+        << fixed(p["minimal_effect"].get<double>(), 0) << " m²) with the measured spread of the differences (sd "
+        << fixed(p["sd_diff"].get<double>(), 0) << " m²): **" << fixed(p["power"].get<double>(), 2) << "** with "
+        << p["pairs"].get<int>() << " pairs; 80 % needs "
+        << (p["pairs_for_80"].is_null() ? std::string("more than 100 000") : std::to_string(p["pairs_for_80"].get<int>()))
+        << " pairs.\n\n";
+  }
+  return out.str();
+}
+
+/// The report's provenance section, from provenanceSummary().
+std::string provenanceMarkdown(const json& p) {
+  std::ostringstream out;
+  out << "## Provenance\n\n";
+  const int without = p.value("missions_without_provenance", 0);
+  if (p["commits"].empty()) {
+    out << "No mission recorded its provenance (written by an older ctxsar).\n\n";
+    return out.str();
+  }
+  out << "| code | missions |\n|---|---:|\n";
+  for (const auto& [commit, n] : p["commits"].items()) {
+    const bool modified = commit.size() > 9 && commit.ends_with("+modified");
+    out << "| commit `" << commit.substr(0, modified ? commit.size() - 9 : commit.size()) << "`"
+        << (modified ? " with uncommitted changes" : "") << " | " << n.get<int>() << " |\n";
+  }
+  for (const auto& [build, n] : p["builds"].items()) {
+    out << "| build " << build << " | " << n.get<int>() << " |\n";
+  }
+  if (without > 0) out << "| (no provenance recorded) | " << without << " |\n";
+  out << "\n| file read | SHA-256 |\n|---|---|\n";
+  for (const auto& [file, hash] : p["files"].items()) {
+    out << "| `" << file << "` | `" << hash.get<std::string>() << "` |\n";
+  }
+  out << "\n";
+  return out.str();
 }
 
 std::string checkpointLabel(int t) { return std::to_string(t / 60) + " min"; }
@@ -273,6 +360,18 @@ RunRecord readRunSummary(const fs::path& summary_json) {
     r.duration_s = needNumber(j, "duration_s", where);
     if (j.contains("world") && j["world"].is_string()) r.world = j["world"];
     if (j.contains("rules") && j["rules"].is_string()) r.rules = j["rules"];
+    if (j.contains("provenance")) {
+      const json& p = j["provenance"];
+      if (!p.is_object()) throw InputError(where, 0, "\"provenance\" must be an object");
+      r.commit = need(p, "commit", where).get<std::string>();
+      r.tree_modified = need(p, "tree_modified", where).get<bool>();
+      r.build = need(p, "build_type", where).get<std::string>() + ", " +
+                need(p, "compiler", where).get<std::string>() + ", " +
+                need(p, "cxx_flags", where).get<std::string>();
+      for (const auto& [file, hash] : need(p, "files", where).items()) {
+        r.file_sha256[file] = hash.get<std::string>();
+      }
+    }
   } catch (const json::exception& e) {
     throw InputError(where, 0, std::string("unexpected value: ") + e.what());
   }
@@ -323,6 +422,134 @@ std::string runsCsv(const ExperimentData& data) {
   return out.str();
 }
 
+namespace {
+
+/// One outcome of the paired analysis; `relative` selects the relative effect over the difference.
+json pairedOutcome(const std::vector<double>& c, const std::vector<double>& nc, bool relative,
+                   std::uint64_t seed) {
+  json o;
+  o["pairs"] = c.size();
+  o["mean_c"] = mean(c);
+  o["mean_nc"] = mean(nc);
+  try {
+    const PairedTTest t = pairedTTest(c, nc);
+    o["paired_t"] = {{"mean_diff", t.mean_diff}, {"ci_low", t.ci_low}, {"ci_high", t.ci_high},
+                     {"t", std::isfinite(t.t) ? json(t.t) : json(nullptr)}, {"df", t.df}, {"p", t.p}};
+    o["sd_diff"] = t.sd_diff;
+    const WilcoxonResult w = wilcoxonSignedRank(c, nc);
+    o["wilcoxon"] = {{"n", w.n}, {"w_plus", w.w_plus}, {"z", w.z}, {"p", w.p}};
+    const double r = pearson(c, nc);
+    o["correlation"] = std::isfinite(r) ? json(r) : json(nullptr);
+    const auto interval = [](const BootstrapInterval& b) {
+      return json{{"estimate", b.estimate}, {"low", b.low},           {"high", b.high},
+                  {"level", b.level},       {"resamples", b.resamples}, {"seed", b.seed}};
+    };
+    if (relative) {
+      o["relative_effect"] = interval(bootstrapRelativeEffect(c, nc, seed));
+    } else {
+      o["difference"] = interval(bootstrapDifference(c, nc, seed));
+    }
+  } catch (const InputError& e) {
+    o["note"] = e.what();
+  }
+  return o;
+}
+
+}  // namespace
+
+json pairedJson(const ExperimentData& data) {
+  std::map<std::uint64_t, const RunRecord*> nc_by_seed;
+  for (const RunRecord& r : data.context_free) nc_by_seed[r.seed] = &r;
+  std::vector<std::pair<const RunRecord*, const RunRecord*>> pairs;
+  for (const RunRecord& r : data.context) {
+    if (const auto it = nc_by_seed.find(r.seed); it != nc_by_seed.end()) pairs.emplace_back(&r, it->second);
+  }
+  json j;
+  j["pairs"] = pairs.size();
+  if (pairs.size() < 2) {
+    j["note"] = "fewer than 2 seeds finished in both systems";
+    return j;
+  }
+  const auto sample = [&](auto&& f) {
+    std::pair<std::vector<double>, std::vector<double>> s;
+    for (const auto& [c, nc] : pairs) s.first.push_back(f(*c)), s.second.push_back(f(*nc));
+    return s;
+  };
+  const std::vector<int> checkpoints = commonCheckpoints(data);
+  // Outcomes in report order; the primary first.
+  struct Outcome {
+    std::string name;
+    std::pair<std::vector<double>, std::vector<double>> values;
+    bool relative;
+  };
+  std::vector<Outcome> outcomes;
+  if (checkpoints.empty()) {
+    outcomes.push_back({"explored_final_m2", sample([](const RunRecord& r) { return r.explored_final_m2; }), true});
+  } else {
+    for (auto it = checkpoints.rbegin(); it != checkpoints.rend(); ++it) {
+      const int t = *it;
+      outcomes.push_back({"explored_m2." + std::to_string(t),
+                          sample([t](const RunRecord& r) { return r.explored_m2.at(t); }), true});
+    }
+  }
+  outcomes.push_back({"time_to_live_s", sample([](const RunRecord& r) { return r.time_to_live_s; }), true});
+  outcomes.push_back({"victims_photographed",
+                      sample([](const RunRecord& r) { return double(r.victims_photographed); }), false});
+  json by = json::object();
+  std::vector<double> secondary_p;
+  std::vector<std::string> secondary;
+  for (std::size_t k = 0; k < outcomes.size(); ++k) {
+    const Outcome& o = outcomes[k];
+    json e = pairedOutcome(o.values.first, o.values.second, o.relative, kBootstrapSeed + k);
+    e["role"] = k == 0 ? "primary" : "secondary";
+    if (k > 0 && e.contains("paired_t")) {
+      secondary_p.push_back(e["paired_t"]["p"].get<double>());
+      secondary.push_back(o.name);
+    }
+    by[o.name] = e;
+  }
+  const std::vector<double> adjusted = holm(secondary_p);
+  for (std::size_t i = 0; i < secondary.size(); ++i) by[secondary[i]]["p_holm"] = adjusted[i];
+  j["primary"] = outcomes.front().name;
+  j["outcomes"] = by;
+  const json& primary = by[outcomes.front().name];
+  if (primary.contains("sd_diff") && primary["sd_diff"].get<double>() > 0.0) {
+    const double effect = kMinimalAreaEffect * primary["mean_nc"].get<double>();
+    const PowerResult p = pairedPower(effect, primary["sd_diff"].get<double>(), pairs.size());
+    j["power"] = {{"minimal_effect_fraction", kMinimalAreaEffect}, {"minimal_effect", effect},
+                  {"sd_diff", p.sd_diff}, {"pairs", p.n}, {"power", p.power},
+                  {"pairs_for_80", p.pairs_for_80 > 0 ? json(p.pairs_for_80) : json(nullptr)}};
+  }
+  return j;
+}
+
+json provenanceSummary(const ExperimentData& data) {
+  json commits = json::object(), builds = json::object(), files = json::object();
+  int without = 0;
+  for (const auto* runs : {&data.context, &data.context_free}) {
+    for (const RunRecord& r : *runs) {
+      if (r.commit.empty()) {
+        ++without;
+        continue;
+      }
+      const std::string commit = r.commit + (r.tree_modified ? "+modified" : "");
+      commits[commit] = commits.value(commit, 0) + 1;
+      builds[r.build] = builds.value(r.build, 0) + 1;
+      for (const auto& [file, hash] : r.file_sha256) {
+        if (!files.contains(file)) {
+          files[file] = hash;
+        } else if (files[file] != hash) {
+          files[file] = "differs between missions";
+        }
+      }
+    }
+  }
+  return {{"commits", commits},
+          {"builds", builds},
+          {"files", files},
+          {"missions_without_provenance", without}};
+}
+
 json summaryJson(const ExperimentData& data, const LillieforsOptions& options) {
   json j;
   for (const auto& [system, runs] :
@@ -362,6 +589,7 @@ json summaryJson(const ExperimentData& data, const LillieforsOptions& options) {
                    {"rules_free", s.rules_free}, {"duration_s", s.duration_s},
                    {"hazard_scale", s.hazard_scale},
                    {"sim_options", s.sim_overrides},
+                   {"robot_options", s.robot_overrides},
                    {"seeds", s.seeds},           {"runs", s.seeds.size()},
                    {"shard", s.shard},           {"checkpoints_s", checkpoints}};
   json failed = json::array();
@@ -374,8 +602,27 @@ json summaryJson(const ExperimentData& data, const LillieforsOptions& options) {
   }
   j["failed"] = failed;
   j["interrupted"] = data.interrupted;
+  j["paired"] = pairedJson(data);
+  j["provenance"] = provenanceSummary(data);
   return j;
 }
+
+namespace {
+/// settings.KEY as key → number, empty when absent (an older summary).
+std::map<std::string, double> keyValues(const json& settings, const char* key,
+                                        const std::string& where) {
+  std::map<std::string, double> out;
+  if (!settings.contains(key)) return out;
+  const json& o = settings[key];
+  if (!o.is_object()) throw InputError(where, 0, std::string("settings.") + key + ": expected an object");
+  for (const auto& [k, v] : o.items()) {
+    if (!v.is_number())
+      throw InputError(where, 0, std::string("settings.") + key + "." + k + ": expected a number");
+    out[k] = v.get<double>();
+  }
+  return out;
+}
+}  // namespace
 
 std::pair<ExperimentSettings, std::vector<FailedRun>> settingsFromSummary(
     const json& summary, const std::string& where) {
@@ -388,16 +635,10 @@ std::pair<ExperimentSettings, std::vector<FailedRun>> settingsFromSummary(
     s.duration_s = needNumber(st, "duration_s", where);
     // Older summaries have no hazard scale: their missions ran at 1.
     if (st.contains("hazard_scale")) s.hazard_scale = needNumber(st, "hazard_scale", where);
-    // ... and no simulator constants: their missions ran with the documented ones.
-    if (st.contains("sim_options")) {
-      const json& so = st["sim_options"];
-      if (!so.is_object()) throw InputError(where, 0, "settings.sim_options: expected an object");
-      for (const auto& [key, v] : so.items()) {
-        if (!v.is_number())
-          throw InputError(where, 0, "settings.sim_options." + key + ": expected a number");
-        s.sim_overrides[key] = v.get<double>();
-      }
-    }
+    // ... and no simulator constants or robot options: their missions ran with the documented
+    // ones.
+    s.sim_overrides = keyValues(st, "sim_options", where);
+    s.robot_overrides = keyValues(st, "robot_options", where);
     s.seeds = need(st, "seeds", where).get<std::vector<std::uint64_t>>();
     if (st.contains("shard") && st["shard"].is_string()) s.shard = st["shard"];
     std::vector<FailedRun> failed;
@@ -466,6 +707,10 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
   if (!s.sim_overrides.empty()) {
     out << "| simulator constants (`--sim`) | `" << keyValuesText(s.sim_overrides)
         << "` (the others as in docs/simulation.md) |\n";
+  }
+  if (!s.robot_overrides.empty()) {
+    out << "| robot options (`--robot`) | `" << keyValuesText(s.robot_overrides)
+        << "` (the others as in docs/navigation.md) |\n";
   }
   out << "| seeds | " << s.seeds.size();
   if (!s.seeds.empty()) out << " (" << s.seeds.front() << " … " << s.seeds.back() << ")";
@@ -584,6 +829,8 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
          "U = 0.6725), NC1 (p = 0.2384, G = 1.8126, U = 0.5944); Welch after removing them "
          "P = 0.007.\n\n";
 
+  out << pairedMarkdown(summary.contains("paired") ? summary["paired"] : pairedJson(data));
+
   out << "## Failed runs\n\n";
   if (data.failed.empty()) {
     out << "None.\n\n";
@@ -601,6 +848,8 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
     }
     out << "\n";
   }
+  out << provenanceMarkdown(summary.contains("provenance") ? summary["provenance"]
+                                                          : provenanceSummary(data));
   if (!figures.empty()) {
     out << "## Figures\n\n";
     for (const std::string& f : figures) out << "![" << f << "](" << f << ")\n\n";

@@ -14,10 +14,13 @@ namespace ctxsar::experiment {
 
 /// Writes `want` to `file` if it does not exist; otherwise throws InputError naming the first key
 /// of `want` whose value differs. `what` names the folder's content in the message ("an
-/// experiment", "a sweep"); `defaults` holds the values of keys an older file may lack.
+/// experiment", "a sweep"); `defaults` holds the values of keys an older file may lack. `record`
+/// (an object) is written beside `want` when the file is created and never compared: what the
+/// first run recorded, such as its provenance.
 inline void checkOrWriteSettingsFile(const std::filesystem::path& file, const nlohmann::json& want,
                                      const std::string& what,
-                                     const nlohmann::json& defaults = nlohmann::json::object()) {
+                                     const nlohmann::json& defaults = nlohmann::json::object(),
+                                     const nlohmann::json& record = nlohmann::json::object()) {
   if (std::filesystem::exists(file)) {
     std::ifstream in(file);
     nlohmann::json have;
@@ -39,8 +42,10 @@ inline void checkOrWriteSettingsFile(const std::filesystem::path& file, const nl
     }
     return;
   }
+  nlohmann::json all = want;
+  for (const auto& [key, value] : record.items()) all[key] = value;
   std::ofstream out(file);
-  out << want.dump(2) << "\n";
+  out << all.dump(2) << "\n";
   if (!out) throw InputError(file.string(), 0, "cannot write");
 }
 

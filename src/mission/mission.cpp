@@ -220,6 +220,8 @@ void MissionOptions::validate() const {
     bad("the threaded context loop (live mode) needs --realtime > 0");
   sim::SimOptions checked;
   sim::applySimOverrides(sim_overrides, checked);  // throws InputError naming the key
+  robot::NavigatorOptions navigator;
+  robot::applyRobotOverrides(robot_overrides, navigator);
 }
 
 std::string MissionSummary::toJson() const {
@@ -232,6 +234,10 @@ std::string MissionSummary::toJson() const {
   json sim_options = json::object();
   for (const auto& [key, v] : sim_overrides) sim_options[key] = v;
   j["sim_options"] = sim_options;
+  json robot_options = json::object();
+  for (const auto& [key, v] : robot_overrides) robot_options[key] = v;
+  j["robot_options"] = robot_options;
+  if (!provenance_json.empty()) j["provenance"] = json::parse(provenance_json);
   j["end_time_s"] = end_time_s;
   json e = json::object();
   for (const auto& [t, a] : explored_m2) e[std::to_string(t)] = a;
@@ -421,6 +427,7 @@ void Mission::Impl::load() {
     return d && in_force.value(*d).symbol == "true";
   });
   robot::NavigatorOptions no;
+  robot::applyRobotOverrides(opt.robot_overrides, no);  // --robot (validated by validate())
   no.seed = opt.seed;
   // A coarse plan to an unreachable frontier spends its whole budget (200000 iterations, ~0.5 s
   // of CPU on a 10^6-cell map) and the navigator retries every second: in a mission that
@@ -788,6 +795,8 @@ MissionSummary Mission::run() {
   sum.duration_s = m.opt.duration_s;
   sum.hazard_scale = m.opt.hazard_scale;
   sum.sim_overrides = m.opt.sim_overrides;
+  sum.robot_overrides = m.opt.robot_overrides;
+  sum.provenance_json = m.opt.provenance_json;
 
   const double dt = m.opt.s_step_s;
   const long steps = std::lround(m.opt.duration_s / dt);

@@ -45,6 +45,8 @@ std::string_view toString(Recovery recovery) {
       return "backing_up";
     case Recovery::ShiftedReplan:
       return "shifted_replan";
+    case Recovery::Rotating:
+      return "rotating";
     case Recovery::Clearing:
       return "clearing";
     case Recovery::Spinning:
@@ -70,6 +72,8 @@ void NavigatorOptions::validate() const {
   follower.validate();
   stall.validate();
   requirePositive(replan_retry_period_s, "replan_retry_period_s");
+  requirePositive(stall_rotate_rad, "stall_rotate_rad");
+  requirePositive(rotate_timeout_s, "rotate_timeout_s");
   requirePositive(recovery_period_s, "recovery_period_s");
   requirePositive(backup_distance_m, "backup_distance_m");
   requirePositive(backup_speed_mps, "backup_speed_mps");
@@ -108,6 +112,7 @@ void Navigator::setParams(const NavigatorParams& params) {
   if (!changed) return;
   // The current path (and any manoeuvre) belongs to the other setup.
   phase_ = Phase::Normal;
+  rotate_after_backup_ = false;
   shifted_plan_pending_ = false;
   if (goal_ && !follower_.goalReached()) {
     need_plan_ = true;
@@ -351,7 +356,7 @@ NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::O
   const bool stalled = stall_.update(pose, t_s, last_cmd_);  // the command in force until now
   const bool new_stall = stalled && !was_stalled_;
   was_stalled_ = stalled;
-  if (!stalled) fine_recoveries_in_stall_ = 0;
+  if (!stalled) recoveries_in_stall_ = 0;
 
   if (inFailureRecovery()) {
     if (auto step = recoveryStep(pose, t_s, stalled)) {
@@ -371,7 +376,19 @@ NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::O
 
   // Stall recovery: what the current MOTION_PLANNER does about it.
   if (stalled) {
-    if (params_.motion_planner == MotionPlanner::Coarse) {
+    if (params_.motion_planner == MotionPlanner::Coarse && options_.stall_recovery) {
+      // The progress checker's recovery: back up, turn, replan from a shifted start.
+      if (phase_ == Phase::Normal && !shifted_plan_pending_ &&
+          (recoveries_in_stall_ == 0 ||
+           t_s - last_recovery_s_ >= options_.recovery_period_s)) {
+        ++recoveries_in_stall_;
+        last_recovery_s_ = t_s;
+        phase_ = Phase::BackingUp;
+        rotate_after_backup_ = true;
+        backup_start_ = pose;
+        backup_start_s_ = t_s;
+      }
+    } else if (params_.motion_planner == MotionPlanner::Coarse) {
       if (new_stall || t_s - last_push_s_ >= options_.recovery_period_s) {
         last_push_s_ = t_s;
         need_plan_ = true;  // the same map and setup: the same way, pushing into what stalled it
@@ -379,10 +396,10 @@ NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::O
         out.recovery = Recovery::PushReplan;
       }
     } else if (phase_ == Phase::Normal && !shifted_plan_pending_ &&
-               (fine_recoveries_in_stall_ == 0 ||
-                t_s - last_fine_recovery_s_ >= options_.recovery_period_s)) {
-      ++fine_recoveries_in_stall_;
-      last_fine_recovery_s_ = t_s;
+               (recoveries_in_stall_ == 0 ||
+                t_s - last_recovery_s_ >= options_.recovery_period_s)) {
+      ++recoveries_in_stall_;
+      last_recovery_s_ = t_s;
       const double dir = last_cmd_.v_mps < 0.0 ? -1.0 : 1.0;
       const double d = options_.fine.robot_radius_m + options_.stall_obstacle_radius_m;
       stall_obstacles_.push_back({pose.x_m + dir * d * std::cos(pose.yaw_rad),
@@ -393,6 +410,7 @@ NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::O
             stall_obstacles_.begin() + static_cast<std::ptrdiff_t>(stall_obstacles_.size() -
                                                                    options_.max_stall_obstacles));
       phase_ = Phase::BackingUp;
+      rotate_after_backup_ = false;
       backup_start_ = pose;
       backup_start_s_ = t_s;
     }
@@ -401,11 +419,35 @@ NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::O
   if (phase_ == Phase::BackingUp) {
     const double moved = std::hypot(pose.x_m - backup_start_.x_m, pose.y_m - backup_start_.y_m);
     if (moved >= options_.backup_distance_m || t_s - backup_start_s_ >= options_.backup_timeout_s) {
-      phase_ = Phase::Normal;
-      shifted_plan_pending_ = true;
+      if (rotate_after_backup_) {
+        phase_ = Phase::Rotating;
+        rotate_after_backup_ = false;
+        rotate_sign_ = -rotate_sign_;
+        rotated_rad_ = 0.0;
+        rotate_start_s_ = t_s;
+        last_yaw_ = pose.yaw_rad;
+      } else {
+        phase_ = Phase::Normal;
+        shifted_plan_pending_ = true;
+      }
     } else {
       out.command = {-std::min(options_.backup_speed_mps, params_.max_speed_mps), 0.0};
       out.recovery = Recovery::BackingUp;
+      out.status = stalled ? NavStatus::Stalled : NavStatus::Following;
+      return finish(out);
+    }
+  }
+
+  if (phase_ == Phase::Rotating) {
+    rotated_rad_ += std::fabs(std::remainder(pose.yaw_rad - last_yaw_, 2.0 * M_PI));
+    last_yaw_ = pose.yaw_rad;
+    if (rotated_rad_ >= options_.stall_rotate_rad ||
+        t_s - rotate_start_s_ >= options_.rotate_timeout_s) {
+      phase_ = Phase::Normal;
+      shifted_plan_pending_ = true;
+    } else {
+      out.command = {0.0, rotate_sign_ * std::min(options_.spin_speed_radps, params_.max_jog_radps)};
+      out.recovery = Recovery::Rotating;
       out.status = stalled ? NavStatus::Stalled : NavStatus::Following;
       return finish(out);
     }

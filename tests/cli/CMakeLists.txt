@@ -56,6 +56,14 @@ ctxsar_cli_test(run_sim_out_of_range 2 ARGS run --world tests/data/worlds/small 
   --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_sim STDERR_HAS "--sim: laser_beams = 1.*expected in \\[2, 4096\\]")
 ctxsar_cli_test(run_sim_not_a_number 2 ARGS run --world tests/data/worlds/small --sim laser_range_m=far
   --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_sim STDERR_HAS "expected a finite number for laser_range_m, got 'far'")
+ctxsar_cli_test(run_robot_unknown_key 2 ARGS run --world tests/data/worlds/small --robot navigator.stall_recovey=0
+  --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_robot STDERR_HAS "unknown robot option 'navigator.stall_recovey' \\(did you mean navigator.stall_recovery\\?\\)")
+ctxsar_cli_test(run_robot_switch_not_0_or_1 2 ARGS run --world tests/data/worlds/small --robot navigator.stall_recovery=2
+  --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_robot STDERR_HAS "navigator.stall_recovery is a switch: 0 \\(off\\) or 1 \\(on\\), got '2'")
+ctxsar_cli_test(run_robot_out_of_range 2 ARGS run --world tests/data/worlds/small --robot navigator.backup_speed_mps=-1
+  --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_robot STDERR_HAS "--robot: navigator.backup_speed_mps must be positive")
+ctxsar_cli_test(experiment_robot_unknown_key 2 ARGS experiment --robot stall_recovery=0
+  --out ${CMAKE_CURRENT_BINARY_DIR}/experiment_bad_robot STDERR_HAS "unknown robot option 'stall_recovery'")
 ctxsar_cli_test(experiment_sim_unknown_key 2 ARGS experiment --sim tilted_beam=46
   --out ${CMAKE_CURRENT_BINARY_DIR}/experiment_bad_sim STDERR_HAS "did you mean tilted_beams")
 ctxsar_cli_test(experiment_sweep_without_param 2 ARGS experiment sweep STDERR_HAS "--param is required")

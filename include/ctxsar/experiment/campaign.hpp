@@ -8,6 +8,7 @@
 /// A Campaign is used from one thread. It spawns and reaps only its own children (by pid).
 
 #include <ctxsar/experiment/mission_runner.hpp>
+#include <ctxsar/experiment/provenance.hpp>
 #include <ctxsar/experiment/report.hpp>
 
 #include <atomic>
@@ -33,6 +34,9 @@ struct CampaignOptions {
   /// `ctxsar run --sim KEY=VALUE` of every mission: simulator constants, already checked
   /// (`ctxsar experiment` parses them with sim/sim_options_text.hpp before anything runs).
   std::map<std::string, double> sim_overrides;
+  /// `ctxsar run --robot KEY=VALUE` of every mission: S module options (the robot), already
+  /// checked by `ctxsar experiment` (robot/robot_options_text.hpp).
+  std::map<std::string, double> robot_overrides;
   std::uint64_t first_seed = 1;
   std::filesystem::path out_dir;
   std::size_t shard_index = 1;  ///< 1-based shard I of shard_count
@@ -42,6 +46,9 @@ struct CampaignOptions {
   std::filesystem::path executable;
   /// Extra arguments put before "run" (tests use a wrapper); normally empty.
   std::vector<std::string> executable_prefix_args;
+  /// The build that starts the experiment, recorded in campaign.json's "provenance" with the
+  /// SHA-256 of the rule files and the world's files (`ctxsar experiment` passes its own).
+  BuildInfo build;
 
   /// @throws ctxsar::InputError when runs, jobs or the shard are out of range, the duration or the
   ///         hazard scale is not positive, or the world folder or a rule file does not exist.

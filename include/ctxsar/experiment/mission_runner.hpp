@@ -77,8 +77,14 @@ MissionBatch runMissions(const std::vector<MissionJob>& jobs, const MissionRunne
 /// "%.17g" of x: a number passed to a child exactly.
 std::string exactNumber(double x);
 
-/// The child's `--sim KEY=VALUE` arguments for these simulator constants, keys in order, values
-/// as exactNumber(); none for an empty map.
-std::vector<std::string> simArgs(const std::map<std::string, double>& sim_overrides);
+/// The child's `FLAG KEY=VALUE` arguments (`--sim`, `--robot`) for these overrides, keys in
+/// order, values as exactNumber(); none for an empty map.
+std::vector<std::string> keyValueArgs(const std::string& flag,
+                                      const std::map<std::string, double>& overrides);
+
+/// keyValueArgs("--sim", sim_overrides).
+inline std::vector<std::string> simArgs(const std::map<std::string, double>& sim_overrides) {
+  return keyValueArgs("--sim", sim_overrides);
+}
 
 }  // namespace ctxsar::experiment

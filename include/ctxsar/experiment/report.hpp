@@ -49,6 +49,13 @@ struct RunRecord {
   double duration_s = 0.0;  ///< the mission's requested duration (s)
   std::string world;        ///< as the mission recorded it
   std::string rules;        ///< as the mission recorded it
+  /// Its "provenance" (experiment/provenance.hpp): the build's commit, "" when the mission
+  /// recorded none (an older ctxsar); whether the tree was modified; "build type, compiler,
+  /// flags"; and each file read with its SHA-256.
+  std::string commit;
+  bool tree_modified = false;
+  std::string build;
+  std::map<std::string, std::string> file_sha256;
   /// The run's folder (OUT/runs/<system>/seed-<n>/), empty for synthetic records; figures look
   /// for map.png there.
   std::filesystem::path dir;
@@ -72,6 +79,7 @@ struct ExperimentSettings {
   double duration_s = 900.0;
   double hazard_scale = 1.0;         ///< `ctxsar run --hazard-scale` of every mission
   std::map<std::string, double> sim_overrides;  ///< `ctxsar run --sim KEY=VALUE` of every mission
+  std::map<std::string, double> robot_overrides;  ///< `ctxsar run --robot KEY=VALUE` of every mission
   std::vector<std::uint64_t> seeds;  ///< the seeds this output covers, ascending
   std::string shard;                 ///< "I/N", or "" for a whole experiment or a merge
 };
@@ -110,6 +118,27 @@ std::string runsCsv(const ExperimentData& data);
 /// "stats_by_checkpoint", "stats_victims", "stats_time_to_live", "settings", "failed",
 /// "interrupted"}.
 nlohmann::json summaryJson(const ExperimentData& data, const LillieforsOptions& options = {});
+
+/// The seed of the paired bootstrap intervals (docs/statistics.md), fixed so that a report is the
+/// same on every run.
+inline constexpr std::uint64_t kBootstrapSeed = 20090102;
+/// The minimal effect the paired design is powered for: 10 % of the context-free mean area.
+inline constexpr double kMinimalAreaEffect = 0.10;
+
+/// summary.json's "paired": the per-seed analysis of the seeds both systems finished. The primary
+/// outcome, stated in advance, is the explored area at the last common checkpoint (15 min in a
+/// full experiment); the secondary ones are the area at the other checkpoints, the time to live
+/// and the victims photographed. Each: {"role", "pairs", "mean_c", "mean_nc", "paired_t",
+/// "wilcoxon", "correlation", "sd_diff", "relative_effect" (areas, time to live) or "difference"
+/// (victims) with its bootstrap 95 % interval, "p_holm" (secondary outcomes: Holm over them)}.
+/// Also "primary", "power" (for kMinimalAreaEffect of the context-free mean, from the measured
+/// spread) and "note" when fewer than 2 seeds are paired.
+nlohmann::json pairedJson(const ExperimentData& data);
+
+/// summary.json's "provenance": {"commits": {commit: missions}, "builds": {build: missions},
+/// "files": {path: sha256, or "differs between missions"}, "missions_without_provenance": n}.
+/// A commit whose tree was modified is listed as "<commit>+modified".
+nlohmann::json provenanceSummary(const ExperimentData& data);
 
 /// Reads back the settings and failures of a summary.json written by summaryJson (for merge).
 /// @throws ctxsar::InputError naming `where` when keys are missing.

@@ -10,6 +10,7 @@
 #include <ctxsar/mission/live_context_source.hpp>
 #include <ctxsar/mission/module_params.hpp>
 #include <ctxsar/sim/sim_event.hpp>
+#include <ctxsar/robot/robot_options_text.hpp>
 #include <ctxsar/sim/sim_options_text.hpp>
 #include <ctxsar/mission/rule_watcher.hpp>
 
@@ -50,6 +51,14 @@ struct MissionOptions {
   /// Simulator constants set by name (`ctxsar run --sim KEY=VALUE`, sim/sim_options_text.hpp):
   /// the same for every rule set, recorded in summary.json. validate() checks their ranges.
   sim::SimOverrides sim_overrides;
+  /// S module options set by name (`ctxsar run --robot KEY=VALUE`, robot/robot_options_text.hpp):
+  /// the robot's configuration, the same for every rule set, recorded in summary.json.
+  /// validate() checks them.
+  robot::RobotOverrides robot_overrides;
+  /// Where the mission comes from, as a JSON object written as summary.json's "provenance": the
+  /// build of the program and the SHA-256 of the files it read (`ctxsar run` fills it with
+  /// experiment::provenanceJson). Empty: summary.json has no "provenance".
+  std::string provenance_json;
   /// Live mode (docs/mission.md, "Timing"): the context loop (R, logging, reloads) runs on its
   /// own thread; the S loop posts each snapshot and applies each cycle's decisions at the first
   /// S step after they are ready, never waiting for R. Not reproducible. Requires realtime > 0
@@ -123,6 +132,8 @@ struct MissionSummary {
   double duration_s = 0.0;
   double hazard_scale = 1.0;  ///< MissionOptions::hazard_scale
   sim::SimOverrides sim_overrides;  ///< MissionOptions::sim_overrides (summary.json: sim_options)
+  robot::RobotOverrides robot_overrides;  ///< MissionOptions::robot_overrides (summary.json: robot_options)
+  std::string provenance_json;      ///< MissionOptions::provenance_json (summary.json: provenance)
   double end_time_s = 0.0;  ///< when the loop stopped (duration, or the robot's end)
   /// Known area of the robot's map (m²) at the checkpoints 300, 600, 900 s that the mission
   /// reached or outlived (a dead robot's map stays as it was).

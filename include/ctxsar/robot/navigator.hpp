@@ -23,8 +23,10 @@ namespace ctxsar::robot {
 
 /// Table 2, MOTION_PLANNER.
 enum class MotionPlanner {
-  Coarse,  ///< coarsePlanner: fast, wide berth; on a stall it replans the same way and pushes on
-  Fine,    ///< finePlanner: slow, close clearance; on a stall it backs up and replans around
+  Coarse,  ///< coarsePlanner: fast, wide berth (on a stall: the generic recovery, or with
+           ///< stall_recovery off it replans the same way and pushes on)
+  Fine,    ///< finePlanner: slow, close clearance; on a stall it backs up, remembers the spot as
+           ///< an obstacle and replans around it
 };
 /// "coarsePlanner" / "finePlanner" (the rule language's names).
 std::string_view toString(MotionPlanner planner);
@@ -46,8 +48,19 @@ struct NavigatorOptions {
   StallMonitorOptions stall;
   /// After a failed plan the navigator stands still and retries this often.
   double replan_retry_period_s = 1.0;
-  /// While stalled, the recovery of the current setup (coarse: replan the same way; fine: the
-  /// back-up manoeuvre) is repeated this often.
+  /// The progress checker's recovery for every setup, as every robot stack has one (Nav2's
+  /// behaviour tree: back up, spin, plan again): on a stall the coarse setup backs up
+  /// (backup_distance_m, as below), turns stall_rotate_rad in place (alternating sides, at
+  /// spin_speed_radps capped by max jog, for at most rotate_timeout_s) and replans from a
+  /// sideways-shifted start. The fine setup keeps its own manoeuvre (below). Off: the paper's
+  /// context-free robot, which does not react to a stall: the coarse setup replans the same way
+  /// and pushes on, exactly as before this option existed (`--robot navigator.stall_recovery=0`).
+  bool stall_recovery = true;
+  /// Nav2's spin recovery turns 1.57 rad by default (nav2_behaviors' spin_dist).
+  double stall_rotate_rad = 1.57;
+  double rotate_timeout_s = 4.0;
+  /// While stalled, the recovery of the current setup (coarse: the generic recovery, or without
+  /// it a replan the same way; fine: the back-up manoeuvre) is repeated this often.
   double recovery_period_s = 3.0;
   /// Fine recovery: back up this far (or for backup_timeout_s) at backup_speed_mps (capped by
   /// max speed), then replan from a start shifted sideways by recovery_shift_m, alternating sides.
@@ -95,7 +108,8 @@ enum class Recovery {
   None,
   PushReplan,      ///< coarse: replanned from where it is stuck, the same way
   BackingUp,       ///< fine: reversing away from the stall
-  ShiftedReplan,   ///< fine: replanned from a sideways-shifted start, avoiding the stall spot
+  ShiftedReplan,   ///< replanned from a sideways-shifted start (fine: avoiding the stall spot)
+  Rotating,        ///< stall recovery: turning in place after backing up
   Clearing,        ///< planning kept failing: stall spots near the robot forgotten, map cleared
   Spinning,        ///< failure recovery: turning in place
   RecoveryBackup,  ///< failure recovery: reversing before planning again
@@ -176,7 +190,7 @@ class Navigator {
   const NavigatorOptions& options() const { return options_; }
 
  private:
-  enum class Phase { Normal, BackingUp, Spinning, RecoveryBackup };
+  enum class Phase { Normal, BackingUp, Rotating, Spinning, RecoveryBackup };
   bool inFailureRecovery() const {
     return phase_ == Phase::Spinning || phase_ == Phase::RecoveryBackup;
   }
@@ -210,8 +224,8 @@ class Navigator {
 
   bool was_stalled_ = false;
   double last_push_s_ = 0.0;
-  int fine_recoveries_in_stall_ = 0;
-  double last_fine_recovery_s_ = 0.0;
+  int recoveries_in_stall_ = 0;
+  double last_recovery_s_ = 0.0;
   int shift_sign_ = 1;
   Phase phase_ = Phase::Normal;
   Pose2D backup_start_;
@@ -223,6 +237,10 @@ class Navigator {
   bool recovery_clear_pending_ = false;
   double spun_rad_ = 0.0;
   double last_yaw_ = 0.0;
+  bool rotate_after_backup_ = false;  // the stall recovery's back-up is followed by a turn
+  int rotate_sign_ = 1;
+  double rotated_rad_ = 0.0;
+  double rotate_start_s_ = 0.0;
 
   VelocityCommand last_cmd_;
   NavigatorOutput last_;

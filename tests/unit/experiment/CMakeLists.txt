@@ -2,9 +2,13 @@
 if(TARGET ctxsar_experiment)
   ctxsar_test(experiment_stats_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/stats_test.cpp
     LINKS ctxsar::experiment)
+  ctxsar_test(experiment_paired_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/paired_test.cpp
+    LINKS ctxsar::experiment)
   ctxsar_test(experiment_sample_file_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sample_file_test.cpp
     LINKS ctxsar::experiment)
   ctxsar_test(experiment_report_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/report_test.cpp
+    LINKS ctxsar::experiment_campaign)
+  ctxsar_test(experiment_provenance_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/provenance_test.cpp
     LINKS ctxsar::experiment_campaign)
   ctxsar_test(experiment_campaign_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.cpp
     LINKS ctxsar::experiment_campaign)

@@ -268,7 +268,9 @@ bool hitsRubble(const Pose2D& p) { return std::hypot(p.x_m - 5.0, p.y_m - 3.0) <
 
 TEST(Navigator, StallIsDetectedFromTheFedBackPose) {
   auto map = room();
-  Navigator nav;
+  NavigatorOptions options;
+  options.stall_recovery = false;  // stays at the rubble, so that the stall lasts
+  Navigator nav(options);
   nav.setParams({MotionPlanner::Coarse, 0.5, 0.8});
   nav.setGoal({9.0, 3.0});
   const auto trace = run(nav, {1.0, 3.0, 0.0}, map, 20.0, hitsRubble);
@@ -285,9 +287,12 @@ TEST(Navigator, StallIsDetectedFromTheFedBackPose) {
   }
 }
 
-TEST(Navigator, CoarseKeepsPushingIntoWhatStalledIt) {
+// The paper's context-free robot (stall recovery off) "does not react": it pushes on.
+TEST(Navigator, WithoutStallRecoveryCoarseKeepsPushingIntoWhatStalledIt) {
   auto map = room();
-  Navigator nav;
+  NavigatorOptions options;
+  options.stall_recovery = false;
+  Navigator nav(options);
   nav.setParams({MotionPlanner::Coarse, 0.5, 0.8});
   nav.setGoal({9.0, 3.0});
   const auto trace = run(nav, {1.0, 3.0, 0.0}, map, 40.0, hitsRubble);
@@ -302,6 +307,42 @@ TEST(Navigator, CoarseKeepsPushingIntoWhatStalledIt) {
   }
   EXPECT_GE(pushes, 5);                                // every recovery_period_s while stuck
   EXPECT_GT(trace.outputs.back().command.v_mps, 0.0);  // still pushing forward
+  EXPECT_TRUE(nav.stallObstacles().empty());
+}
+
+// The progress checker's recovery (on by default), whatever the rules: back up, turn in place,
+// replan from a shifted start; never a push into the same spot.
+TEST(Navigator, CoarseStallRecoveryBacksUpTurnsAndReplans) {
+  auto map = room();
+  Navigator nav;
+  ASSERT_TRUE(nav.options().stall_recovery);
+  nav.setParams({MotionPlanner::Coarse, 0.5, 0.8});
+  nav.setGoal({9.0, 3.0});
+  const auto trace = run(nav, {1.0, 3.0, 0.0}, map, 40.0, hitsRubble);
+  EXPECT_FALSE(trace.any(Recovery::PushReplan));
+  EXPECT_TRUE(trace.any(Recovery::BackingUp));
+  EXPECT_TRUE(trace.any(Recovery::Rotating));
+  EXPECT_TRUE(trace.any(Recovery::ShiftedReplan));
+  // The manoeuvre in order: reverse straight, then turn in place within max jog, then replan.
+  std::vector<Recovery> order;
+  for (const auto& o : trace.outputs) {
+    if (o.recovery == Recovery::BackingUp) {
+      EXPECT_LT(o.command.v_mps, 0.0);
+      EXPECT_EQ(o.command.omega_radps, 0.0);
+    }
+    if (o.recovery == Recovery::Rotating) {
+      EXPECT_EQ(o.command.v_mps, 0.0);
+      EXPECT_GT(std::abs(o.command.omega_radps), 0.0);
+      EXPECT_LE(std::abs(o.command.omega_radps), 0.8 + 1e-12);
+    }
+    if (o.recovery != Recovery::None && (order.empty() || order.back() != o.recovery))
+      order.push_back(o.recovery);
+  }
+  ASSERT_GE(order.size(), 3u);
+  EXPECT_EQ(order[0], Recovery::BackingUp);
+  EXPECT_EQ(order[1], Recovery::Rotating);
+  EXPECT_EQ(order[2], Recovery::ShiftedReplan);
+  // The coarse setup remembers no stall spot: that stays the fine planner's manoeuvre.
   EXPECT_TRUE(nav.stallObstacles().empty());
 }
 
