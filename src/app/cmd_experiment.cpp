@@ -61,7 +61,8 @@ struct SweepArgs {
   std::string world;
   double duration_s = 900.0;
   double hazard_scale = 1.0;
-  std::vector<std::string> sim;  ///< --sim KEY=VALUE
+  std::vector<std::string> sim;    ///< --sim KEY=VALUE
+  std::vector<std::string> robot;  ///< --robot KEY=VALUE
   std::uint64_t seed = 1;
   std::string out = "out/sweep";
   bool dry_run = false;
@@ -194,6 +195,7 @@ int runSweep(const SweepArgs& a) {
   o.duration_s = a.duration_s;
   o.hazard_scale = a.hazard_scale;
   o.sim_overrides = checkedSimOverrides(a.sim);
+  o.robot_overrides = checkedRobotOverrides(a.robot);
   o.first_seed = a.seed;
   o.out_dir = a.out;
   o.executable = selfExecutable();
@@ -380,6 +382,7 @@ void registerExperimentCommand(CLI::App& app, Runner& run) {
       ->check(positive(false))
       ->capture_default_str();
   sw->add_option("--sim", sargs->sim, "as ctxsar experiment --sim")->allow_extra_args(false);
+  sw->add_option("--robot", sargs->robot, "as ctxsar experiment --robot")->allow_extra_args(false);
   sw->add_option("--seed", sargs->seed, "first seed; the settings all run seeds S0 ... S0 + N - 1")
       ->check(kNonNegativeInteger)
       ->capture_default_str();

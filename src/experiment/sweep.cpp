@@ -68,6 +68,7 @@ json settingsJson(const SweepOptions& o) {
           {"duration_s", o.duration_s},
           {"hazard_scale", o.hazard_scale},
           {"sim_options", o.sim_overrides},
+          {"robot_options", o.robot_overrides},
           {"parameters", params}};
 }
 
@@ -275,6 +276,8 @@ std::string sweepMarkdown(const SweepResult& r, const SweepOptions& o) {
   if (o.hazard_scale != 1.0) out << "| hazard scale | " << o.hazard_scale << " |\n";
   if (!o.sim_overrides.empty())
     out << "| simulator constants (`--sim`) | `" << keyValuesText(o.sim_overrides) << "` |\n";
+  if (!o.robot_overrides.empty())
+    out << "| robot options (`--robot`) | `" << keyValuesText(o.robot_overrides) << "` |\n";
   for (const SweepParameter& p : o.parameters) {
     out << "| `" << p.name << "` | ";
     for (std::size_t k = 0; k < p.values.size(); ++k) out << (k ? ", " : "") << p.values[k];
@@ -316,6 +319,8 @@ std::string sweepMarkdown(const SweepResult& r, const SweepOptions& o) {
     if (o.hazard_scale != 1.0) out << " --hazard-scale " << exactNumber(o.hazard_scale);
     for (const auto& [key, v] : o.sim_overrides)
       out << " --sim " << key << "=" << shortestNumber(v);
+    for (const auto& [key, v] : o.robot_overrides)
+      out << " --robot " << key << "=" << shortestNumber(v);
     out << " --seed " << final_seed << " --runs 10 --out " << (o.out_dir / "final").string()
         << "\n```\n\n";
   }
@@ -347,7 +352,7 @@ std::vector<fs::path> Sweep::writeRuleFiles() const {
   if (ec) throw InputError(o.out_dir.string(), 0, "cannot create the folder: " + ec.message());
   // A sweep folder of an older ctxsar has no simulator constants: its missions had none.
   checkOrWriteSettingsFile(o.out_dir / "sweep.json", settingsJson(o), "a sweep",
-                           {{"sim_options", json::object()}});
+                           {{"sim_options", json::object()}, {"robot_options", json::object()}});
   std::vector<fs::path> files;
   for (const SweepSetting& s : settings_) {
     const fs::path f = o.out_dir / "rules" / (s.id + ".pl");
@@ -373,8 +378,8 @@ SweepResult Sweep::run(const std::atomic<bool>& stop,
                                     rules[k].string(), "--duration", exactNumber(o.duration_s),
                                     "--hazard-scale", exactNumber(o.hazard_scale), "--seed",
                                     std::to_string(seed)};
-      const std::vector<std::string> sim = simArgs(o.sim_overrides);
-      args.insert(args.end(), sim.begin(), sim.end());
+      for (const auto& extra : {simArgs(o.sim_overrides), keyValueArgs("--robot", o.robot_overrides)})
+        args.insert(args.end(), extra.begin(), extra.end());
       jobs.push_back({settings_[k].id, seed,
                       o.out_dir / "runs" / settings_[k].id / ("seed-" + std::to_string(seed)),
                       std::move(args)});

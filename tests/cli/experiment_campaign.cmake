@@ -103,19 +103,20 @@ if(NOT rc EQUAL 0 OR NOT table MATCHES "\n\\| full \\| `tests/data/worlds/small`
 endif()
 expect_lines(${OUT}/table.csv 3)
 
-# 7. A tiny sweep through the real binary, at another hazard scale and laser range: the
-# generated rule files load, each mission ran with both, the outputs are there.
+# 7. A tiny sweep through the real binary, at another hazard scale, laser range and recovery
+# period: the generated rule files load, each mission ran with all three, the outputs are there.
 ctxsar(0 experiment sweep --param max_speed=lowSpeed,highSpeed --runs 1 --jobs 2
        --world tests/data/worlds/small --duration 20 --hazard-scale 1.5 --sim laser_range_m=12
-       --out ${OUT}/sweep)
+       --robot navigator.recovery_period_s=2 --out ${OUT}/sweep)
 expect_files(${OUT}/sweep sweep.csv sweep_runs.csv sweep.md best.pl rules/lowSpeed.pl
   rules/highSpeed.pl runs/lowSpeed/seed-1/summary.json runs/highSpeed/seed-1/summary.json)
 expect_lines(${OUT}/sweep/sweep.csv 3)
 file(READ ${OUT}/sweep/runs/highSpeed/seed-1/summary.json child)
 string(JSON scale GET "${child}" hazard_scale)
 string(JSON range GET "${child}" sim_options laser_range_m)
-if(NOT scale EQUAL 1.5 OR NOT range EQUAL 12)
-  message(FATAL_ERROR "the sweep's mission ran at hazard scale ${scale}, laser range ${range}")
+string(JSON period GET "${child}" robot_options navigator.recovery_period_s)
+if(NOT scale EQUAL 1.5 OR NOT range EQUAL 12 OR NOT period EQUAL 2)
+  message(FATAL_ERROR "the sweep's mission ran at hazard scale ${scale}, laser range ${range}, recovery period ${period}")
 endif()
 if(NOT last_err MATCHES "sweep: 2 settings, 2/2 runs done")
   message(FATAL_ERROR "sweep's last line:\n${last_err}")
