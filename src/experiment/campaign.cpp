@@ -24,7 +24,8 @@ using nlohmann::json;
 std::string normal(const fs::path& p) { return p.lexically_normal().string(); }
 
 json settingsJson(const CampaignOptions& o) {
-  return {{"world", normal(o.world)},
+  return {{"model_version", kModelVersion},
+          {"world", normal(o.world)},
           {"rules_context", normal(o.rules_context)},
           {"rules_free", normal(o.rules_free)},
           {"duration_s", o.duration_s},
@@ -43,7 +44,8 @@ void checkOrWriteCampaignFile(const CampaignOptions& o) {
   std::vector<fs::path> inputs = {o.rules_context, o.rules_free};
   for (const fs::path& f : worldFiles(o.world)) inputs.push_back(f);
   checkOrWriteSettingsFile(o.out_dir / "campaign.json", settingsJson(o), "an experiment",
-                           {{"hazard_scale", 1.0},
+                           {{"model_version", 1},
+                            {"hazard_scale", 1.0},
                             {"sim_options", json::object()},
                             {"robot_options", json::object()}},
                            {{"provenance", provenanceJson(o.build, inputs)}});

@@ -193,8 +193,11 @@ PowerResult pairedPower(double minimal_effect, double sd_diff, std::size_t n, do
   // Power grows with n: double until it reaches 0.8, then bisect.
   constexpr std::size_t kMax = 100000;
   std::size_t lo = 1, hi = 2;
-  while (hi <= kMax && powerAt(minimal_effect, sd_diff, hi, alpha) < 0.8) lo = hi, hi *= 2;
-  if (hi > kMax) return r;  // pairs_for_80 = 0: more than kMax
+  while (powerAt(minimal_effect, sd_diff, hi, alpha) < 0.8) {
+    if (hi == kMax) return r;  // pairs_for_80 = 0: more than kMax
+    lo = hi;
+    hi = std::min(2 * hi, kMax);
+  }
   while (hi - lo > 1) {
     const std::size_t mid = (lo + hi) / 2;
     (powerAt(minimal_effect, sd_diff, mid, alpha) >= 0.8 ? hi : lo) = mid;

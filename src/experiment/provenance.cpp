@@ -24,12 +24,15 @@ std::string sha256File(const fs::path& file) {
   std::array<char, 1 << 16> buf{};
   while (in) {
     in.read(buf.data(), buf.size());
-    if (in.gcount() > 0) EVP_DigestUpdate(ctx.get(), buf.data(), static_cast<std::size_t>(in.gcount()));
+    if (in.gcount() > 0 &&
+        EVP_DigestUpdate(ctx.get(), buf.data(), static_cast<std::size_t>(in.gcount())) != 1)
+      throw RuntimeError("sha256File: OpenSSL's SHA-256 update failed");
   }
   if (in.bad()) throw InputError(file.string(), 0, "read error while hashing the file");
   std::array<unsigned char, EVP_MAX_MD_SIZE> md{};
   unsigned int n = 0;
-  EVP_DigestFinal_ex(ctx.get(), md.data(), &n);
+  if (EVP_DigestFinal_ex(ctx.get(), md.data(), &n) != 1)
+    throw RuntimeError("sha256File: OpenSSL's SHA-256 final step failed");
   static constexpr char kHex[] = "0123456789abcdef";
   std::string hex;
   hex.reserve(2 * n);

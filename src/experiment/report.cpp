@@ -118,13 +118,14 @@ std::string pairedMarkdown(const json& paired) {
          "resamples); r is the correlation of the two systems' values across seeds.\n\n";
   out << "| outcome | role | pairs | mean C | mean NC | C − NC (95 % CI) | effect (95 % bootstrap CI) "
          "| paired t p | Wilcoxon p | Holm p | r |\n|---|---|---:|---:|---:|---|---|---:|---:|---:|---:|\n";
-  for (const auto& [name, o] : paired["outcomes"].items()) {
-    out << "| " << name << " | " << o["role"].get<std::string>() << " | " << o["pairs"].get<int>()
+  for (const json& o : paired["outcomes"]) {
+    out << "| " << o["name"].get<std::string>() << " | " << o["role"].get<std::string>() << " | " << o["pairs"].get<int>()
         << " | " << fixed(o["mean_c"].get<double>(), 2) << " | " << fixed(o["mean_nc"].get<double>(), 2) << " | ";
     if (!o.contains("paired_t")) {
       out << o.value("note", std::string()) << " | | | | | |\n";
       continue;
     }
+    const std::string note = o.value("note", std::string());  // a statistic after the t-test failed
     const json& t = o["paired_t"];
     out << fixed(t["mean_diff"].get<double>(), 2) << " (" << fixed(t["ci_low"].get<double>(), 2) << ", "
         << fixed(t["ci_high"].get<double>(), 2) << ") | ";
@@ -137,11 +138,14 @@ std::string pairedMarkdown(const json& paired) {
       out << fixed(e["estimate"].get<double>(), 2) << " (" << fixed(e["low"].get<double>(), 2) << ", "
           << fixed(e["high"].get<double>(), 2) << ") | ";
     } else {
-      out << " | ";
+      out << note << " | ";
     }
-    out << pText(t["p"].get<double>()) << " | " << pText(o["wilcoxon"]["p"].get<double>()) << " | "
+    out << pText(t["p"].get<double>()) << " | "
+        << (o.contains("wilcoxon") ? pText(o["wilcoxon"]["p"].get<double>()) : std::string("n/a")) << " | "
         << (o.contains("p_holm") ? pText(o["p_holm"].get<double>()) : std::string("—")) << " | "
-        << (o["correlation"].is_null() ? std::string("n/a") : fixed(o["correlation"].get<double>(), 2)) << " |\n";
+        << (!o.contains("correlation") || o["correlation"].is_null() ? std::string("n/a")
+                                                                     : fixed(o["correlation"].get<double>(), 2))
+        << " |\n";
   }
   out << "\n";
   if (paired.contains("power")) {
@@ -153,6 +157,8 @@ std::string pairedMarkdown(const json& paired) {
         << p["pairs"].get<int>() << " pairs; 80 % needs "
         << (p["pairs_for_80"].is_null() ? std::string("more than 100 000") : std::to_string(p["pairs_for_80"].get<int>()))
         << " pairs.\n\n";
+  } else if (paired.contains("power_note")) {
+    out << paired["power_note"].get<std::string>() << ".\n\n";
   }
   return out.str();
 }
@@ -495,30 +501,35 @@ json pairedJson(const ExperimentData& data) {
   outcomes.push_back({"time_to_live_s", sample([](const RunRecord& r) { return r.time_to_live_s; }), true});
   outcomes.push_back({"victims_photographed",
                       sample([](const RunRecord& r) { return double(r.victims_photographed); }), false});
-  json by = json::object();
+  json list = json::array();  // in report order, the primary first
   std::vector<double> secondary_p;
-  std::vector<std::string> secondary;
+  std::vector<std::size_t> secondary;
   for (std::size_t k = 0; k < outcomes.size(); ++k) {
     const Outcome& o = outcomes[k];
     json e = pairedOutcome(o.values.first, o.values.second, o.relative, kBootstrapSeed + k);
+    e["name"] = o.name;
     e["role"] = k == 0 ? "primary" : "secondary";
     if (k > 0 && e.contains("paired_t")) {
       secondary_p.push_back(e["paired_t"]["p"].get<double>());
-      secondary.push_back(o.name);
+      secondary.push_back(k);
     }
-    by[o.name] = e;
+    list.push_back(e);
   }
   const std::vector<double> adjusted = holm(secondary_p);
-  for (std::size_t i = 0; i < secondary.size(); ++i) by[secondary[i]]["p_holm"] = adjusted[i];
+  for (std::size_t i = 0; i < secondary.size(); ++i) list[secondary[i]]["p_holm"] = adjusted[i];
   j["primary"] = outcomes.front().name;
-  j["outcomes"] = by;
-  const json& primary = by[outcomes.front().name];
+  j["outcomes"] = list;
+  const json& primary = list.front();
   if (primary.contains("sd_diff") && primary["sd_diff"].get<double>() > 0.0) {
     const double effect = kMinimalAreaEffect * primary["mean_nc"].get<double>();
-    const PowerResult p = pairedPower(effect, primary["sd_diff"].get<double>(), pairs.size());
-    j["power"] = {{"minimal_effect_fraction", kMinimalAreaEffect}, {"minimal_effect", effect},
-                  {"sd_diff", p.sd_diff}, {"pairs", p.n}, {"power", p.power},
-                  {"pairs_for_80", p.pairs_for_80 > 0 ? json(p.pairs_for_80) : json(nullptr)}};
+    try {
+      const PowerResult p = pairedPower(effect, primary["sd_diff"].get<double>(), pairs.size());
+      j["power"] = {{"minimal_effect_fraction", kMinimalAreaEffect}, {"minimal_effect", effect},
+                    {"sd_diff", p.sd_diff}, {"pairs", p.n}, {"power", p.power},
+                    {"pairs_for_80", p.pairs_for_80 > 0 ? json(p.pairs_for_80) : json(nullptr)}};
+    } catch (const std::exception& e) {  // Boost.Math's noncentral t at an extreme spread
+      j["power_note"] = std::string("power not computed: ") + e.what();
+    }
   }
   return j;
 }

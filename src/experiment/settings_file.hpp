@@ -32,6 +32,13 @@ inline void checkOrWriteSettingsFile(const std::filesystem::path& file, const nl
     for (const auto& [key, value] : defaults.items())
       if (!have.contains(key)) have[key] = value;
     for (const auto& [key, value] : want.items()) {
+      if (key == "model_version" && have[key] != value) {
+        throw InputError(file.string(), 0,
+                         "this folder holds " + what + " of model version " + have[key].dump() +
+                             ", whose missions measured another simulator or robot model than " +
+                             "this ctxsar's (version " + value.dump() +
+                             ", docs/experiments.md): use another --out");
+      }
       if (!have.contains(key) || have[key] != value) {
         throw InputError(file.string(), 0,
                          "this folder holds " + what + " with " + key + " = " +

@@ -64,7 +64,8 @@ json settingsJson(const SweepOptions& o) {
   json params = json::array();
   for (const SweepParameter& p : o.parameters)
     params.push_back({{"name", p.name}, {"values", p.values}});
-  return {{"world", o.world.lexically_normal().string()},
+  return {{"model_version", kModelVersion},
+          {"world", o.world.lexically_normal().string()},
           {"duration_s", o.duration_s},
           {"hazard_scale", o.hazard_scale},
           {"sim_options", o.sim_overrides},
@@ -352,7 +353,8 @@ std::vector<fs::path> Sweep::writeRuleFiles() const {
   if (ec) throw InputError(o.out_dir.string(), 0, "cannot create the folder: " + ec.message());
   // A sweep folder of an older ctxsar has no simulator constants: its missions had none.
   checkOrWriteSettingsFile(o.out_dir / "sweep.json", settingsJson(o), "a sweep",
-                           {{"sim_options", json::object()}, {"robot_options", json::object()}});
+                           {{"model_version", 1}, {"sim_options", json::object()},
+                            {"robot_options", json::object()}});
   std::vector<fs::path> files;
   for (const SweepSetting& s : settings_) {
     const fs::path f = o.out_dir / "rules" / (s.id + ".pl");

@@ -356,7 +356,7 @@ NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::O
   const bool stalled = stall_.update(pose, t_s, last_cmd_);  // the command in force until now
   const bool new_stall = stalled && !was_stalled_;
   was_stalled_ = stalled;
-  if (!stalled) recoveries_in_stall_ = 0;
+  if (!stalled) fine_recoveries_in_stall_ = coarse_recoveries_in_stall_ = 0;
 
   if (inFailureRecovery()) {
     if (auto step = recoveryStep(pose, t_s, stalled)) {
@@ -379,10 +379,11 @@ NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::O
     if (params_.motion_planner == MotionPlanner::Coarse && options_.stall_recovery) {
       // The progress checker's recovery: back up, turn, replan from a shifted start.
       if (phase_ == Phase::Normal && !shifted_plan_pending_ &&
-          (recoveries_in_stall_ == 0 ||
-           t_s - last_recovery_s_ >= options_.recovery_period_s)) {
-        ++recoveries_in_stall_;
-        last_recovery_s_ = t_s;
+          (coarse_recoveries_in_stall_ == 0 ||
+           t_s - last_coarse_recovery_s_ >= options_.recovery_period_s)) {
+        // Its own count: a switch to the fine setup mid-stall starts the fine manoeuvre at once.
+        ++coarse_recoveries_in_stall_;
+        last_coarse_recovery_s_ = t_s;
         phase_ = Phase::BackingUp;
         rotate_after_backup_ = true;
         backup_start_ = pose;
@@ -396,10 +397,10 @@ NavigatorOutput Navigator::update(const Pose2D& pose, double t_s, const world::O
         out.recovery = Recovery::PushReplan;
       }
     } else if (phase_ == Phase::Normal && !shifted_plan_pending_ &&
-               (recoveries_in_stall_ == 0 ||
-                t_s - last_recovery_s_ >= options_.recovery_period_s)) {
-      ++recoveries_in_stall_;
-      last_recovery_s_ = t_s;
+               (fine_recoveries_in_stall_ == 0 ||
+                t_s - last_fine_recovery_s_ >= options_.recovery_period_s)) {
+      ++fine_recoveries_in_stall_;
+      last_fine_recovery_s_ = t_s;
       const double dir = last_cmd_.v_mps < 0.0 ? -1.0 : 1.0;
       const double d = options_.fine.robot_radius_m + options_.stall_obstacle_radius_m;
       stall_obstacles_.push_back({pose.x_m + dir * d * std::cos(pose.yaw_rad),

@@ -27,6 +27,13 @@ namespace ctxsar::experiment {
 inline constexpr const char* kContext = "context";
 inline constexpr const char* kContextFree = "context_free";
 
+/// The version of what a mission measures: bumped when a change of the simulator's or the robot's
+/// models changes the missions of every seed (2: the photo model and the navigator's stall
+/// recovery of 2026-12-22). campaign.json and sweep.json record it (a folder without it is
+/// version 1), and a resume of a folder of another version is refused, so that one folder never
+/// mixes missions of two models.
+inline constexpr int kModelVersion = 2;
+
 /// The paper's checkpoints: 5, 10 and 15 minutes, in seconds.
 inline constexpr int kCheckpointsS[] = {300, 600, 900};
 
@@ -128,11 +135,13 @@ inline constexpr double kMinimalAreaEffect = 0.10;
 /// summary.json's "paired": the per-seed analysis of the seeds both systems finished. The primary
 /// outcome, stated in advance, is the explored area at the last common checkpoint (15 min in a
 /// full experiment); the secondary ones are the area at the other checkpoints, the time to live
-/// and the victims photographed. Each: {"role", "pairs", "mean_c", "mean_nc", "paired_t",
-/// "wilcoxon", "correlation", "sd_diff", "relative_effect" (areas, time to live) or "difference"
-/// (victims) with its bootstrap 95 % interval, "p_holm" (secondary outcomes: Holm over them)}.
-/// Also "primary", "power" (for kMinimalAreaEffect of the context-free mean, from the measured
-/// spread) and "note" when fewer than 2 seeds are paired.
+/// and the victims photographed. "outcomes" is an array in that order, each {"name", "role",
+/// "pairs", "mean_c", "mean_nc", "paired_t", "wilcoxon", "correlation", "sd_diff",
+/// "relative_effect" (areas, time to live) or "difference" (victims) with its bootstrap 95 %
+/// interval (seed kBootstrapSeed + its position), "p_holm" (secondary outcomes: Holm over them),
+/// "note" (what could not be computed)}. Also "primary", "power" (for kMinimalAreaEffect of the
+/// context-free mean, from the measured spread; "power_note" when it cannot be computed) and
+/// "note" when fewer than 2 seeds are paired.
 nlohmann::json pairedJson(const ExperimentData& data);
 
 /// summary.json's "provenance": {"commits": {commit: missions}, "builds": {build: missions},

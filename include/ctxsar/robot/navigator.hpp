@@ -224,8 +224,10 @@ class Navigator {
 
   bool was_stalled_ = false;
   double last_push_s_ = 0.0;
-  int recoveries_in_stall_ = 0;
-  double last_recovery_s_ = 0.0;
+  int fine_recoveries_in_stall_ = 0;
+  double last_fine_recovery_s_ = 0.0;
+  int coarse_recoveries_in_stall_ = 0;  // the stall recovery's, counted apart from the fine's
+  double last_coarse_recovery_s_ = 0.0;
   int shift_sign_ = 1;
   Phase phase_ = Phase::Normal;
   Pose2D backup_start_;

@@ -69,7 +69,7 @@ struct PhotoShot {
 class VictimPhotos {
  public:
   /// A shot from `bearing_rad` (target to camera) at shot chance q of a target with `occlusion`.
-  /// A bearing within `separation_rad` of an earlier viewpoint is that viewpoint again; otherwise
+  /// A bearing within `separation_rad` of earlier viewpoints is the nearest of them again; otherwise
   /// a new viewpoint is opened and draws, once, whether it sees past the occlusion (chance
   /// 1 − occlusion). The shot then succeeds with chance q if its viewpoint sees past. Draws
   /// `u01()` (uniform in [0, 1)) once for a new viewpoint, then once for the shot.
@@ -77,12 +77,11 @@ class VictimPhotos {
   PhotoShot shoot(double bearing_rad, double q, double occlusion, double separation_rad,
                   Uniform01&& u01) {
     PhotoShot r;
-    const Viewpoint* at = nullptr;
+    const Viewpoint* at = nullptr;  // the nearest earlier viewpoint within separation_rad
+    double nearest = separation_rad;
     for (const auto& v : views_) {
-      if (angleBetween(v.bearing_rad, bearing_rad) < separation_rad) {
-        at = &v;
-        break;
-      }
+      const double a = angleBetween(v.bearing_rad, bearing_rad);
+      if (a < nearest) nearest = a, at = &v;
     }
     if (!at) {
       const bool clear = u01() >= occlusion;

@@ -207,9 +207,10 @@ TEST_F(CampaignTest, SimulatorConstantsReachEveryMissionAndGuardTheFolder) {
 TEST_F(CampaignTest, AFolderWithoutAHazardScaleResumesAtScaleOne) {
   const std::atomic<bool> stop{false};
   fs::create_directories(dir_ / "out");
-  // campaign.json as ctxsar wrote it before the hazard scale existed.
+  // campaign.json without the keys added since (hazard scale, --sim, --robot): their defaults.
   std::ofstream(dir_ / "out" / "campaign.json")
-      << nlohmann::json{{"world", (dir_ / "world").lexically_normal().string()},
+      << nlohmann::json{{"model_version", kModelVersion},
+                        {"world", (dir_ / "world").lexically_normal().string()},
                         {"rules_context", (dir_ / "context.pl").lexically_normal().string()},
                         {"rules_free", (dir_ / "free.pl").lexically_normal().string()},
                         {"duration_s", 300.0}}
@@ -218,6 +219,25 @@ TEST_F(CampaignTest, AFolderWithoutAHazardScaleResumesAtScaleOne) {
   CampaignOptions o = options(1);
   o.hazard_scale = 1.5;
   EXPECT_THROW(Campaign(o).run(stop), InputError);
+}
+
+TEST_F(CampaignTest, AFolderOfAnOlderModelIsNotResumed) {
+  const std::atomic<bool> stop{false};
+  fs::create_directories(dir_ / "out");
+  // campaign.json as ctxsar wrote it before the model version: its missions measured model 1.
+  std::ofstream(dir_ / "out" / "campaign.json")
+      << nlohmann::json{{"world", (dir_ / "world").lexically_normal().string()},
+                        {"rules_context", (dir_ / "context.pl").lexically_normal().string()},
+                        {"rules_free", (dir_ / "free.pl").lexically_normal().string()},
+                        {"duration_s", 300.0}}
+             .dump();
+  try {
+    Campaign(options(1)).run(stop);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("of model version 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("use another --out"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(CampaignTest, FailedChildrenAreRecordedWithStatusAndStderr) {

@@ -4,6 +4,7 @@
 
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/experiment/figures.hpp>
+#include <ctxsar/experiment/paired.hpp>
 #include <ctxsar/experiment/report.hpp>
 
 #include <gtest/gtest.h>
@@ -260,6 +261,73 @@ TEST(Figures, EmptySamplesStillDrawAndBadPathsAreInputErrors) {
   std::ofstream(d / "not.png") << "text";
   EXPECT_THROW(drawMapsSideBySide(d / "not.png", "a", d / "a.png", "b", d / "m.png"), InputError);
   fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace ctxsar::experiment
+
+namespace ctxsar::experiment {
+namespace {
+
+TEST(Paired, OutcomesInReportOrderThePrimaryFirstWithHolmOverTheSecondaryOnes) {
+  const ExperimentData d = paperData();  // seeds 1..10 in both systems: 10 pairs
+  const json p = summaryJson(d)["paired"];
+  ASSERT_EQ(p["pairs"], 10);
+  EXPECT_EQ(p["primary"], "explored_m2.900");
+  std::vector<std::string> names;
+  for (const json& o : p["outcomes"]) names.push_back(o["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"explored_m2.900", "explored_m2.600", "explored_m2.300",
+                                             "time_to_live_s", "victims_photographed"}));
+  const json& primary = p["outcomes"][0];
+  EXPECT_EQ(primary["role"], "primary");
+  EXPECT_FALSE(primary.contains("p_holm"));
+  double mc = 0, mnc = 0;
+  for (const RunRecord& r : d.context) mc += r.explored_m2.at(900) / 10.0;
+  for (const RunRecord& r : d.context_free) mnc += r.explored_m2.at(900) / 10.0;
+  EXPECT_NEAR(primary["paired_t"]["mean_diff"].get<double>(), mc - mnc, 1e-9);
+  EXPECT_NEAR(primary["relative_effect"]["estimate"].get<double>(), (mc - mnc) / mnc, 1e-12);
+  EXPECT_LE(primary["relative_effect"]["low"].get<double>(), primary["relative_effect"]["high"].get<double>());
+  // Holm over the four secondary outcomes' paired-t p-values.
+  std::vector<double> raw;
+  for (std::size_t k = 1; k < names.size(); ++k) raw.push_back(p["outcomes"][k]["paired_t"]["p"]);
+  const std::vector<double> adjusted = holm(raw);
+  for (std::size_t k = 1; k < names.size(); ++k) {
+    EXPECT_EQ(p["outcomes"][k]["role"], "secondary");
+    EXPECT_DOUBLE_EQ(p["outcomes"][k]["p_holm"].get<double>(), adjusted[k - 1]) << names[k];
+  }
+  EXPECT_TRUE(p["outcomes"][4].contains("difference"));  // victims: a difference, not a ratio
+  ASSERT_TRUE(p.contains("power"));
+  EXPECT_EQ(p["power"]["pairs"], 10);
+  EXPECT_GT(p["power"]["power"].get<double>(), 0.0);
+
+  const std::string md = reportMarkdown(d, summaryJson(d), {});
+  const auto section = md.find("## Paired analysis (per seed)");
+  ASSERT_NE(section, std::string::npos);
+  EXPECT_LT(md.find("| explored_m2.900 | primary |", section), md.find("| explored_m2.600 |", section));
+  EXPECT_NE(md.find("Power of the paired t-test", section), std::string::npos);
+}
+
+TEST(Paired, FewerThanTwoPairsGiveANote) {
+  ExperimentData d = paperData();
+  d.context_free.resize(1);
+  const json p = summaryJson(d)["paired"];
+  EXPECT_EQ(p["pairs"], 1);
+  EXPECT_FALSE(p.contains("outcomes"));
+  EXPECT_NE(reportMarkdown(d, summaryJson(d), {}).find("fewer than 2 seeds finished in both systems"),
+            std::string::npos);
+}
+
+TEST(Provenance, TheReportPrintsCommitsBuildsAndHashes) {
+  ExperimentData d = paperData();
+  for (RunRecord& r : d.context) {
+    r.commit = "abc123";
+    r.build = "RelWithDebInfo, GNU 12.2.0, -O3";
+    r.file_sha256 = {{"context.pl", "feed"}};
+  }
+  const std::string md = reportMarkdown(d, summaryJson(d), {});
+  EXPECT_NE(md.find("| commit `abc123` | 10 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| (no provenance recorded) | 10 |"), std::string::npos);
+  EXPECT_NE(md.find("| `context.pl` | `feed` |"), std::string::npos);
 }
 
 }  // namespace

@@ -344,7 +344,8 @@ TEST(PhotoModel, ElevatedVictimsNeedDistanceAndViewpointsHelpOnlyPastTheOcclusio
 
 // 10^5 simulated victims per case, each shot once from each of k distinct viewpoints (30 deg
 // apart and more), through the VictimPhotos the simulator's takePhoto() uses: the share
-// photographed matches 1 - (1 - q(1 - o))^k within 3 standard errors. Shots repeated from one
+// photographed matches 1 - (1 - q(1 - o))^k within 3 standard errors (the bound; the seed
+// is fixed, so the check is deterministic). Shots repeated from one
 // viewpoint give a new chance only at q: (1 - o)(1 - (1 - q)^k).
 TEST(PhotoModel, VictimPhotosDrawTheModelsFormula) {
   constexpr int kVictims = 100000;
@@ -379,7 +380,7 @@ TEST(PhotoModel, VictimPhotosDrawTheModelsFormula) {
 
 TEST(Simulator, PhotosCountDistinctViewpoints) {
   WorldSpec s;
-  s.victims = {{0, 6.0, 5.0, 0.0, 0.5}};
+  s.victims = {{0, 6.0, 5.0, 0.0, 0.0}};  // unoccluded: every viewpoint sees it
   s.start = {4.0, 5.0, 0.0};
   SimOptions o = fastOptions();
   Simulator sim(makeWorld(s), o, 9);
@@ -398,12 +399,12 @@ TEST(Simulator, PhotosCountDistinctViewpoints) {
   for (int k = 0; k < 20; ++k) sim.step({1.0, 0.0});  // 2 m up
   const auto b = sim.takePhoto(0);
   EXPECT_EQ(b.distinct_viewpoints, 2);
-  // Each shot has the shot chance q where its viewpoint sees past the occlusion, else 0.
+  // Unoccluded, each shot in view has the shot chance q of its distance.
   const PhotoModel model(o.photo);
   for (const auto& shot : {a, b}) {
-    EXPECT_TRUE(shot.probability == 0.0 ||
-                std::fabs(shot.probability - model.shotProbability(0.0, shot.distance_m)) < 1e-12)
-        << shot.probability;
+    EXPECT_TRUE(shot.in_view);
+    EXPECT_GT(shot.probability, 0.5);
+    EXPECT_DOUBLE_EQ(shot.probability, model.shotProbability(0.0, shot.distance_m));
   }
 }
 
