@@ -20,14 +20,17 @@ namespace {
 
 void checkPairs(std::span<const double> a, std::span<const double> b, std::size_t min_pairs) {
   if (a.size() != b.size())
-    throw InputError("", 0, "paired samples must have the same size, got " +
-                                std::to_string(a.size()) + " and " + std::to_string(b.size()));
+    throw InputError("", 0,
+                     "paired samples must have the same size, got " + std::to_string(a.size()) +
+                         " and " + std::to_string(b.size()));
   if (a.size() < min_pairs)
-    throw InputError("", 0, "a paired statistic needs at least " + std::to_string(min_pairs) +
-                                " pairs, got " + std::to_string(a.size()));
+    throw InputError("", 0,
+                     "a paired statistic needs at least " + std::to_string(min_pairs) +
+                         " pairs, got " + std::to_string(a.size()));
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (!std::isfinite(a[i]) || !std::isfinite(b[i]))
-      throw InputError("", 0, "pair " + std::to_string(i + 1) + " holds a value that is not finite");
+      throw InputError("", 0,
+                       "pair " + std::to_string(i + 1) + " holds a value that is not finite");
   }
 }
 
@@ -103,7 +106,8 @@ PairedTTest pairedTTest(std::span<const double> a, std::span<const double> b) {
   r.ci_low = r.mean_diff - t_crit * se;
   r.ci_high = r.mean_diff + t_crit * se;
   if (se == 0.0) {
-    r.t = r.mean_diff == 0.0 ? 0.0 : std::copysign(std::numeric_limits<double>::infinity(), r.mean_diff);
+    r.t = r.mean_diff == 0.0 ? 0.0
+                             : std::copysign(std::numeric_limits<double>::infinity(), r.mean_diff);
     r.p = r.mean_diff == 0.0 ? 1.0 : 0.0;
     return r;
   }
@@ -145,26 +149,27 @@ WilcoxonResult wilcoxonSignedRank(std::span<const double> a, std::span<const dou
   const double corrected = std::max(0.0, std::abs(diff) - 0.5);
   r.z = std::copysign(corrected / std::sqrt(var), diff);
   r.p = std::min(1.0, 2.0 * boost::math::cdf(boost::math::complement(
-                               boost::math::normal_distribution<double>(), std::abs(r.z))));
+                                boost::math::normal_distribution<double>(), std::abs(r.z))));
   return r;
 }
 
 BootstrapInterval bootstrapRelativeEffect(std::span<const double> a, std::span<const double> b,
-                                          std::uint64_t seed, std::size_t resamples,
-                                          double level) {
+                                          std::uint64_t seed, std::size_t resamples, double level) {
   checkPairs(a, b, 2);
   if (mean(b) == 0.0)
     throw InputError("", 0, "a relative effect needs a non-zero mean of the second sample");
-  return bootstrap(a, b, seed, resamples, level, [](std::span<const double> x, std::span<const double> y) {
-    const double my = mean(y);
-    return my == 0.0 ? std::numeric_limits<double>::quiet_NaN() : (mean(x) - my) / my;
-  });
+  return bootstrap(
+      a, b, seed, resamples, level, [](std::span<const double> x, std::span<const double> y) {
+        const double my = mean(y);
+        return my == 0.0 ? std::numeric_limits<double>::quiet_NaN() : (mean(x) - my) / my;
+      });
 }
 
 BootstrapInterval bootstrapDifference(std::span<const double> a, std::span<const double> b,
                                       std::uint64_t seed, std::size_t resamples, double level) {
-  return bootstrap(a, b, seed, resamples, level,
-                   [](std::span<const double> x, std::span<const double> y) { return mean(x) - mean(y); });
+  return bootstrap(
+      a, b, seed, resamples, level,
+      [](std::span<const double> x, std::span<const double> y) { return mean(x) - mean(y); });
 }
 
 double pearson(std::span<const double> a, std::span<const double> b) {
@@ -210,7 +215,8 @@ std::vector<double> holm(std::span<const double> p) {
   const std::size_t m = p.size();
   std::vector<std::size_t> order(m);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return p[i] < p[j]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t i, std::size_t j) { return p[i] < p[j]; });
   std::vector<double> adjusted(m);
   double running = 0.0;
   for (std::size_t k = 0; k < m; ++k) {

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 std::string sha256File(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string(), 0, "cannot read the file to hash it");
-  const std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
+  const std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(),
+                                                                    EVP_MD_CTX_free);
   if (!ctx || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1)
     throw RuntimeError("sha256File: OpenSSL could not start a SHA-256 digest");
   std::array<char, 1 << 16> buf{};
@@ -56,9 +57,12 @@ std::vector<fs::path> worldFiles(const fs::path& world_dir) {
 nlohmann::json provenanceJson(const BuildInfo& build, const std::vector<fs::path>& files) {
   nlohmann::json hashes = nlohmann::json::object();
   for (const fs::path& f : files) hashes[f.lexically_normal().string()] = sha256File(f);
-  return {{"version", build.version},       {"commit", build.commit},
-          {"tree_modified", build.tree_modified}, {"build_type", build.build_type},
-          {"compiler", build.compiler},     {"cxx_flags", build.cxx_flags},
+  return {{"version", build.version},
+          {"commit", build.commit},
+          {"tree_modified", build.tree_modified},
+          {"build_type", build.build_type},
+          {"compiler", build.compiler},
+          {"cxx_flags", build.cxx_flags},
           {"files", hashes}};
 }
 

@@ -25,20 +25,13 @@ struct Field {
 
 // NavigatorOptions' declaration order (docs/navigation.md gives each field's rationale).
 const Field kFields[] = {
-    CTXSAR_NAV_REAL(replan_retry_period_s),
-    CTXSAR_NAV_FLAG(stall_recovery),
-    CTXSAR_NAV_REAL(stall_rotate_rad),
-    CTXSAR_NAV_REAL(rotate_timeout_s),
-    CTXSAR_NAV_REAL(recovery_period_s),
-    CTXSAR_NAV_REAL(backup_distance_m),
-    CTXSAR_NAV_REAL(backup_speed_mps),
-    CTXSAR_NAV_REAL(backup_timeout_s),
-    CTXSAR_NAV_REAL(recovery_shift_m),
-    CTXSAR_NAV_REAL(stall_obstacle_radius_m),
-    CTXSAR_NAV_INT(recovery_after_failures),
-    CTXSAR_NAV_REAL(failure_radius_m),
-    CTXSAR_NAV_REAL(clear_radius_m),
-    CTXSAR_NAV_REAL(spin_rad),
+    CTXSAR_NAV_REAL(replan_retry_period_s),  CTXSAR_NAV_FLAG(stall_recovery),
+    CTXSAR_NAV_REAL(stall_rotate_rad),       CTXSAR_NAV_REAL(rotate_timeout_s),
+    CTXSAR_NAV_REAL(recovery_period_s),      CTXSAR_NAV_REAL(backup_distance_m),
+    CTXSAR_NAV_REAL(backup_speed_mps),       CTXSAR_NAV_REAL(backup_timeout_s),
+    CTXSAR_NAV_REAL(recovery_shift_m),       CTXSAR_NAV_REAL(stall_obstacle_radius_m),
+    CTXSAR_NAV_INT(recovery_after_failures), CTXSAR_NAV_REAL(failure_radius_m),
+    CTXSAR_NAV_REAL(clear_radius_m),         CTXSAR_NAV_REAL(spin_rad),
     CTXSAR_NAV_REAL(spin_speed_radps),
 };
 
@@ -69,22 +62,27 @@ const std::vector<std::string>& robotOptionKeys() {
 
 void parseRobotOverride(std::string_view text, RobotOverrides& into) {
   const auto kv = splitKeyValue(text);
-  if (!kv) bad(text, "expected KEY=VALUE, e.g. navigator.stall_recovery=0 (keys: docs/navigation.md)");
+  if (!kv)
+    bad(text, "expected KEY=VALUE, e.g. navigator.stall_recovery=0 (keys: docs/navigation.md)");
   const auto [key, value] = *kv;
   const Field* f = find(key);
   if (f == nullptr) {
     std::string msg = "unknown robot option '" + std::string(key) + "'";
-    if (const auto nearest = nearestKey(key, robotOptionKeys())) msg += " (did you mean " + *nearest + "?)";
+    if (const auto nearest = nearestKey(key, robotOptionKeys()))
+      msg += " (did you mean " + *nearest + "?)";
     bad(text, msg + "; the keys are listed in docs/navigation.md");
   }
   const auto v = parseOptionNumber(value, f->real == nullptr);
   if (f->flag != nullptr && !(v && (*v == 0.0 || *v == 1.0)))
-    bad(text, std::string(f->key) + " is a switch: 0 (off) or 1 (on), got '" + std::string(value) + "'");
+    bad(text,
+        std::string(f->key) + " is a switch: 0 (off) or 1 (on), got '" + std::string(value) + "'");
   if (!v && f->integer != nullptr)
     bad(text, std::string(f->key) + " is a whole number, got '" + std::string(value) + "'");
   if (!v)
-    bad(text, "expected a finite number for " + std::string(f->key) + ", got '" + std::string(value) + "'");
-  if (!into.emplace(std::string(key), *v).second) bad(text, std::string(f->key) + " is given twice");
+    bad(text, "expected a finite number for " + std::string(f->key) + ", got '" +
+                  std::string(value) + "'");
+  if (!into.emplace(std::string(key), *v).second)
+    bad(text, std::string(f->key) + " is given twice");
 }
 
 void applyRobotOverrides(const RobotOverrides& overrides, NavigatorOptions& navigator) {

@@ -76,7 +76,8 @@ Reference readmeReference() {
   std::vector<std::string> paths;
   for (const auto& [path, _] : ref) paths.push_back(path);
   for (const auto& path : paths) {
-    for (auto space = path.find(' '); space != std::string::npos; space = path.find(' ', space + 1)) {
+    for (auto space = path.find(' '); space != std::string::npos;
+         space = path.find(' ', space + 1)) {
       ref[path.substr(0, space)];
     }
   }
@@ -85,7 +86,8 @@ Reference readmeReference() {
 }
 
 std::string helpOf(const std::string& path) {
-  const std::string cmd = std::string(CTXSAR_BINARY) + (path.empty() ? "" : " " + path) + " --help 2>&1";
+  const std::string cmd =
+      std::string(CTXSAR_BINARY) + (path.empty() ? "" : " " + path) + " --help 2>&1";
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(cmd.c_str(), "r"), ::pclose);
   EXPECT_TRUE(pipe) << cmd;
   std::string out;
@@ -140,7 +142,8 @@ std::set<std::string> minus(const std::set<std::string>& a, const std::set<std::
 
 TEST(ReadmeReference, IsReadFromTheReadme) {
   const Reference ref = readmeReference();
-  ASSERT_TRUE(ref.count("rules lint")) << "no `ctxsar rules lint` line in README's command-line block";
+  ASSERT_TRUE(ref.count("rules lint"))
+      << "no `ctxsar rules lint` line in README's command-line block";
   EXPECT_TRUE(ref.at("rules lint").count("--trusted"));
   EXPECT_TRUE(ref.count("experiment"));  // a prefix of "experiment merge" is a command too
 }
@@ -174,9 +177,12 @@ TEST(ReadmeReference, ListsEverySubcommandAndLongOptionOfTheProgramAndNothingEls
     EXPECT_EQ(join(minus(readme_subcommands, h.subcommands)), "")
         << name << ": subcommands in README.md but not in --help";
     const Options readme_options = ref.count(path) ? ref.at(path) : Options{};
-    EXPECT_EQ(join(minus(h.options, readme_options)), "") << name << ": options in --help but not in README.md";
-    EXPECT_EQ(join(minus(readme_options, h.options)), "") << name << ": options in README.md but not in --help";
+    EXPECT_EQ(join(minus(h.options, readme_options)), "")
+        << name << ": options in --help but not in README.md";
+    EXPECT_EQ(join(minus(readme_options, h.options)), "")
+        << name << ": options in README.md but not in --help";
     for (const auto& sub : h.subcommands) todo.push_back(path.empty() ? sub : path + " " + sub);
   }
-  for (const auto& [p, _] : ref) EXPECT_TRUE(seen.count(p)) << "README.md lists `ctxsar " << p << "`, which the program lacks";
+  for (const auto& [p, _] : ref)
+    EXPECT_TRUE(seen.count(p)) << "README.md lists `ctxsar " << p << "`, which the program lacks";
 }

@@ -7,9 +7,9 @@
 #include "support/expect_error.hpp"
 #include "support/temp_dir.hpp"
 
+#include <cstdint>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/sim/world.hpp>
-#include <cstdint>
 #include <filesystem>
 #include <string>
 

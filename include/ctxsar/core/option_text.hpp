@@ -47,7 +47,8 @@ std::optional<std::string> nearestKey(std::string_view key, const Keys& keys) {
 }
 
 /// "KEY=VALUE" split at the first '='; nothing when either side is empty or there is no '='.
-inline std::optional<std::pair<std::string_view, std::string_view>> splitKeyValue(std::string_view text) {
+inline std::optional<std::pair<std::string_view, std::string_view>> splitKeyValue(
+    std::string_view text) {
   const std::size_t eq = text.find('=');
   if (eq == std::string_view::npos || eq == 0 || eq + 1 == text.size()) return std::nullopt;
   return std::pair{text.substr(0, eq), text.substr(eq + 1)};

@@ -21,10 +21,10 @@ struct PairedTTest {
   std::size_t n = 0;       ///< pairs
   double mean_diff = 0.0;  ///< mean of a_i − b_i
   double sd_diff = 0.0;    ///< standard deviation of a_i − b_i (n − 1)
-  double t = 0.0;          ///< mean_diff / (sd_diff / √n); ±inf when sd_diff = 0 and mean_diff ≠ 0
-  double df = 0.0;         ///< n − 1
-  double p = 0.0;          ///< two-sided
-  double ci_low = 0.0;     ///< 95 % confidence interval of mean_diff
+  double t = 0.0;   ///< mean_diff / (sd_diff / √n); ±inf when sd_diff = 0 and mean_diff ≠ 0
+  double df = 0.0;  ///< n − 1
+  double p = 0.0;   ///< two-sided
+  double ci_low = 0.0;  ///< 95 % confidence interval of mean_diff
   double ci_high = 0.0;
 };
 /// @throws ctxsar::InputError if the sizes differ, there are fewer than 2 pairs, or a value is
@@ -78,8 +78,8 @@ struct PowerResult {
   double minimal_effect = 0.0;
   double sd_diff = 0.0;
   std::size_t n = 0;
-  double power = 0.0;               ///< with n pairs
-  std::size_t pairs_for_80 = 0;     ///< the fewest pairs with power ≥ 0.8 (0: more than 100 000)
+  double power = 0.0;            ///< with n pairs
+  std::size_t pairs_for_80 = 0;  ///< the fewest pairs with power ≥ 0.8 (0: more than 100 000)
 };
 /// @throws ctxsar::InputError if n < 2, sd_diff is not positive or a value is not finite.
 PowerResult pairedPower(double minimal_effect, double sd_diff, std::size_t n, double alpha = 0.05);

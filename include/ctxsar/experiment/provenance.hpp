@@ -33,8 +33,10 @@ std::string sha256File(const std::filesystem::path& file);
 std::vector<std::filesystem::path> worldFiles(const std::filesystem::path& world_dir);
 
 /// {"version", "commit", "tree_modified", "build_type", "compiler", "cxx_flags",
-///  "files": {path: sha256, ...}}: `build` and each of `files` (paths as given, normalised) with its
+///  "files": {path: sha256, ...}}: `build` and each of `files` (paths as given, normalised) with
+///  its
 /// SHA-256. Throws ctxsar::InputError when a file cannot be read.
-nlohmann::json provenanceJson(const BuildInfo& build, const std::vector<std::filesystem::path>& files);
+nlohmann::json provenanceJson(const BuildInfo& build,
+                              const std::vector<std::filesystem::path>& files);
 
 }  // namespace ctxsar::experiment

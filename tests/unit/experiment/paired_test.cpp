@@ -33,7 +33,7 @@ TEST(Paired, TTestMatchesR) {
 
 TEST(Paired, WilcoxonDropsZerosAndCorrectsForTies) {
   const WilcoxonResult w = wilcoxonSignedRank(kA, kB);
-  EXPECT_EQ(w.n, 4u);           // the zero difference is dropped
+  EXPECT_EQ(w.n, 4u);                // the zero difference is dropped
   EXPECT_DOUBLE_EQ(w.w_plus, 10.0);  // ranks 2, 2, 2 (three tied 1s) and 4
   EXPECT_NEAR(w.z, 4.5 / std::sqrt(7.0), 1e-12);
   EXPECT_NEAR(w.p, 0.08897, 5e-5);  // R: V = 10, p-value = 0.08897
@@ -56,7 +56,8 @@ TEST(Paired, BootstrapIntervalsAreSeededAndCoverAnExactEffect) {
   EXPECT_GT(n1.high, n1.estimate);
   EXPECT_EQ(n1.low, n2.low);
   EXPECT_EQ(n1.high, n2.high);
-  EXPECT_THROW(bootstrapRelativeEffect(a, std::vector<double>(a.size(), 0.0), 1), ctxsar::InputError);
+  EXPECT_THROW(bootstrapRelativeEffect(a, std::vector<double>(a.size(), 0.0), 1),
+               ctxsar::InputError);
 }
 
 TEST(Paired, PowerMatchesTheClassicalFigure) {

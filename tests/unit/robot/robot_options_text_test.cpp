@@ -49,7 +49,8 @@ TEST(RobotOptionsText, BadInputSaysWhatWasExpected) {
             std::string::npos);
   EXPECT_NE(errorOf("navigator.backup_speed_mps=fast").find("expected a finite number"),
             std::string::npos);
-  EXPECT_NE(errorOf("navigator.backup_speed_mps=0").find("--robot: navigator.backup_speed_mps must be positive"),
+  EXPECT_NE(errorOf("navigator.backup_speed_mps=0")
+                .find("--robot: navigator.backup_speed_mps must be positive"),
             std::string::npos);
   RobotOverrides o;
   parseRobotOverride("navigator.spin_rad=3", o);
