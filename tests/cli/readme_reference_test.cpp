@@ -157,10 +157,10 @@ TEST(ReadmeReference, HelpIsParsed) {
 TEST(ReadmeReference, ListsEverySubcommandAndLongOptionOfTheProgramAndNothingElse) {
   const Reference ref = readmeReference();
   std::set<std::string> seen;
-  std::vector<std::string> todo = {""};
-  while (!todo.empty()) {
-    const std::string path = todo.back();
-    todo.pop_back();
+  std::vector<std::string> pending = {""};
+  while (!pending.empty()) {
+    const std::string path = pending.back();
+    pending.pop_back();
     seen.insert(path);
     const Help h = parseHelp(helpOf(path));
     const std::string name = path.empty() ? "ctxsar" : "ctxsar " + path;
@@ -181,7 +181,7 @@ TEST(ReadmeReference, ListsEverySubcommandAndLongOptionOfTheProgramAndNothingEls
         << name << ": options in --help but not in README.md";
     EXPECT_EQ(join(minus(readme_options, h.options)), "")
         << name << ": options in README.md but not in --help";
-    for (const auto& sub : h.subcommands) todo.push_back(path.empty() ? sub : path + " " + sub);
+    for (const auto& sub : h.subcommands) pending.push_back(path.empty() ? sub : path + " " + sub);
   }
   for (const auto& [p, _] : ref)
     EXPECT_TRUE(seen.count(p)) << "README.md lists `ctxsar " << p << "`, which the program lacks";
