@@ -8,12 +8,13 @@
 // or more spaces is the description and is not read. `--help` is every command's and not listed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <memory>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -25,12 +26,21 @@ using Options = std::set<std::string>;
 /// "experiment sweep" -> its long options; "" is the program itself.
 using Reference = std::map<std::string, Options>;
 
-const std::regex kLongOption(R"(--[a-z][a-z0-9-]*)");
+bool isLower(char c) { return c >= 'a' && c <= 'z'; }
 
+/// Every `--name` token of `text` (name: a lower-case letter, then letters, digits and '-').
 Options longOptions(const std::string& text) {
   Options out;
-  for (std::sregex_iterator i(text.begin(), text.end(), kLongOption), end; i != end; ++i) {
-    if (i->str() != "--help") out.insert(i->str());
+  for (std::size_t i = text.find("--"); i != std::string::npos; i = text.find("--", i + 2)) {
+    std::size_t end = i + 2;
+    if (end >= text.size() || !isLower(text[end])) continue;
+    while (end < text.size() &&
+           (isLower(text[end]) || std::isdigit(static_cast<unsigned char>(text[end])) ||
+            text[end] == '-'))
+      ++end;
+    const std::string option = text.substr(i, end - i);
+    if (option != "--help") out.insert(option);
+    i = end - 2;
   }
   return out;
 }
@@ -58,7 +68,7 @@ Reference readmeReference() {
     if (s.rfind("ctxsar", 0) == 0) {
       std::istringstream words(s.substr(6));
       std::string word, path;
-      while (words >> word && std::regex_match(word, std::regex("[a-z]+"))) {
+      while (words >> word && std::all_of(word.begin(), word.end(), isLower)) {
         path += (path.empty() ? "" : " ") + word;
       }
       current = path;
@@ -86,8 +96,12 @@ Reference readmeReference() {
 }
 
 std::string helpOf(const std::string& path) {
-  const std::string cmd =
-      std::string(CTXSAR_BINARY) + (path.empty() ? "" : " " + path) + " --help 2>&1";
+  // Built piece by piece: GCC 12 warns falsely on "literal" + std::string&& (bug 105651).
+  std::string cmd = "'";
+  cmd += CTXSAR_BINARY;
+  cmd += "'";
+  if (!path.empty()) cmd += " " + path;
+  cmd += " --help 2>&1";
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(cmd.c_str(), "r"), ::pclose);
   EXPECT_TRUE(pipe) << cmd;
   std::string out;
