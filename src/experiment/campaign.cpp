@@ -40,15 +40,21 @@ void checkOrWriteCampaignFile(const CampaignOptions& o) {
   // A folder of an older ctxsar has no hazard scale, simulator constants or robot options: its
   // missions ran at 1 and with the documented ones.
   // The provenance of the experiment's first start: the build and the SHA-256 of its inputs (each
-  // mission records its own in its summary.json; the report sums them up).
-  std::vector<fs::path> inputs = {o.rules_context, o.rules_free};
-  for (const fs::path& f : worldFiles(o.world)) inputs.push_back(f);
-  checkOrWriteSettingsFile(o.out_dir / "campaign.json", settingsJson(o), "an experiment",
+  // mission records its own in its summary.json; the report sums them up). Only a first start
+  // writes it, so a resume hashes nothing.
+  const fs::path file = o.out_dir / "campaign.json";
+  json provenance = json::object();
+  if (!fs::exists(file)) {
+    std::vector<fs::path> inputs = {o.rules_context, o.rules_free};
+    for (const fs::path& f : worldFiles(o.world)) inputs.push_back(f);
+    provenance = {{"provenance", provenanceJson(o.build, inputs)}};
+  }
+  checkOrWriteSettingsFile(file, settingsJson(o), "an experiment",
                            {{"model_version", 1},
                             {"hazard_scale", 1.0},
                             {"sim_options", json::object()},
                             {"robot_options", json::object()}},
-                           {{"provenance", provenanceJson(o.build, inputs)}});
+                           provenance);
 }
 
 }  // namespace
