@@ -30,6 +30,10 @@ const Field kFields[] = {
     CTXSAR_REAL(robot_radius_m),
     CTXSAR_REAL(max_speed_mps),
     CTXSAR_REAL(max_omega_radps),
+    CTXSAR_REAL(track_width_m),
+    CTXSAR_REAL(wheelbase_m),
+    CTXSAR_REAL(com_height_m),
+    CTXSAR_REAL(body_gyration_m),
     CTXSAR_REAL(slip_max_fraction),
     CTXSAR_REAL(odom_trans_noise_fraction),
     CTXSAR_REAL(odom_rot_noise_fraction),
@@ -78,7 +82,6 @@ const Field kFields[] = {
     CTXSAR_REAL(stall_speed_exponent),
     CTXSAR_REAL(stall_slope_weight),
     CTXSAR_REAL(big_ramp_slope_rad),
-    CTXSAR_REAL(big_ramp_max_speed_mps),
     CTXSAR_REAL(escape_rate_per_s),
     CTXSAR_REAL(escape_speed_scale_mps),
     CTXSAR_REAL(escape_variety_floor),
@@ -125,7 +128,8 @@ void parseSimOverride(std::string_view text, SimOverrides& into) {
     if (key == "dt_s") bad(text, "the simulator's step is the mission's S step, not a --sim key");
     if (key == "hazard_scale") bad(text, "use --hazard-scale");
     std::string msg = "unknown simulator constant '" + std::string(key) + "'";
-    if (const auto nearest = nearestKey(key, simOptionKeys())) msg += " (did you mean " + *nearest + "?)";
+    if (const auto nearest = nearestKey(key, simOptionKeys()))
+      msg += " (did you mean " + *nearest + "?)";
     bad(text, msg + "; the keys are SimOptions' fields, listed in docs/simulation.md");
   }
   const auto v = parseOptionNumber(value, f->integer != nullptr);
@@ -134,7 +138,8 @@ void parseSimOverride(std::string_view text, SimOverrides& into) {
   if (!v)
     bad(text, "expected a finite number for " + std::string(f->key) + ", got '" +
                   std::string(value) + "'");
-  if (!into.emplace(std::string(key), *v).second) bad(text, std::string(f->key) + " is given twice");
+  if (!into.emplace(std::string(key), *v).second)
+    bad(text, std::string(f->key) + " is given twice");
 }
 
 void applySimOverrides(const SimOverrides& overrides, SimOptions& options) {

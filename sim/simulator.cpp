@@ -33,6 +33,48 @@ void fraction(double v, const char* field) {
 
 double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 
+constexpr double kGravity_mps2 = 9.81;
+
+/// The sources of randomness (docs/simulation.md, "Random numbers"). Each draws from an engine
+/// of its own, seeded from (mission seed, source), so that how often one source draws (a laser
+/// with more beams, a robot that drives elsewhere) never moves another source's numbers.
+enum class Source : std::uint64_t {
+  kLaser = 1,
+  kTiltedLaser,  // the tilted laser's range noise and the rubble's bumps
+  kOdometry,
+  kSlip,
+  kRocking,  // the body's random pitch and roll on rubble
+  kEscape,
+  kVictimSensor,
+  kPhantoms,  // false positives: the clutter samples and the phantoms themselves
+  kPhotos,
+  kStallOnset,  // drawn by place, not from an engine (Impl::stallOnEntry)
+};
+
+/// SplitMix64's finaliser: a bijection of 64-bit words whose outputs pass as independent.
+std::uint64_t mix(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+std::uint64_t sourceKey(std::uint64_t seed, Source s) {
+  return mix(mix(seed) ^ static_cast<std::uint64_t>(s));
+}
+/// A uniform number in [0, 1) from a 64-bit word (its top 53 bits).
+double unitOf(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
+
+/// One source's engine with its own distributions (a normal distribution caches a value, so it
+/// cannot be shared between engines).
+struct Stream {
+  std::mt19937_64 engine;
+  std::normal_distribution<double> normal_dist{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_dist{0.0, 1.0};
+  Stream(std::uint64_t seed, Source s) : engine(sourceKey(seed, s)) {}
+  double uniform() { return uniform_dist(engine); }
+  double normal() { return normal_dist(engine); }
+};
+
 enum class RayKind { kMiss, kWallHit, kGroundHit };
 struct RayHit {
   RayKind kind = RayKind::kMiss;
@@ -47,6 +89,10 @@ void SimOptions::validate() const {
   positive(robot_radius_m, "robot_radius_m");
   positive(max_speed_mps, "max_speed_mps");
   positive(max_omega_radps, "max_omega_radps");
+  positive(track_width_m, "track_width_m");
+  positive(wheelbase_m, "wheelbase_m");
+  positive(com_height_m, "com_height_m");
+  nonNegative(body_gyration_m, "body_gyration_m");
   fraction(slip_max_fraction, "slip_max_fraction");
   nonNegative(odom_trans_noise_fraction, "odom_trans_noise_fraction");
   nonNegative(odom_rot_noise_fraction, "odom_rot_noise_fraction");
@@ -101,7 +147,6 @@ void SimOptions::validate() const {
   require(std::isfinite(big_ramp_slope_rad) && big_ramp_slope_rad > 0.0 &&
               big_ramp_slope_rad < M_PI / 2,
           "big_ramp_slope_rad", big_ramp_slope_rad, "in (0, pi/2)");
-  nonNegative(big_ramp_max_speed_mps, "big_ramp_max_speed_mps");
   nonNegative(escape_rate_per_s, "escape_rate_per_s");
   positive(escape_speed_scale_mps, "escape_speed_scale_mps");
   fraction(escape_variety_floor, "escape_variety_floor");
@@ -122,6 +167,7 @@ struct Simulator::Impl {
   world::GridGeometry g;
   std::vector<std::uint8_t> block;  // kFree / kWall / kOutside
   std::vector<float> ground_m;      // hole cells lowered by hole_depth_m
+  std::vector<float> surface_m;     // where the wheels roll: ground_m, hole cells at their rim
   std::vector<float> rough;         // [0, 1]
   std::vector<std::uint8_t> hole;
   // Ray-cast acceleration (cast()): skip[i] = R - 3 where R = min(Chebyshev distance in cells
@@ -146,9 +192,10 @@ struct Simulator::Impl {
   std::vector<SimEvent> fired;
   std::optional<double> jam_until_s;  // a stall event holds the wheels until then
 
-  std::mt19937_64 rng;
-  std::normal_distribution<double> normal{0.0, 1.0};
-  std::uniform_real_distribution<double> uniform{0.0, 1.0};
+  Stream laser_rng, tilted_rng, odom_rng, slip_rng, rocking_rng, escape_rng, victim_rng,
+      phantom_rng, photo_rng;
+  std::uint64_t stall_key;             // sourceKey(seed, kStallOnset): stall onsets by place
+  std::vector<std::uint32_t> entries;  // per cell: how often the robot's centre has entered it
 
   double t_s = 0.0;
   robot::Pose2D pose, odom;
@@ -161,6 +208,7 @@ struct Simulator::Impl {
   Fate fate = Fate::kAlive;
   std::optional<double> ttl;
   double pitch_rad = 0.0, roll_rad = 0.0;
+  double rock_pitch_rad = 0.0, rock_roll_rad = 0.0;  // the rocking part of them
   double next_victim_s = 0.0;
   int next_fp_id = 0;
   std::map<int, Point3d> false_positives;  // id -> where the phantom is
@@ -169,18 +217,32 @@ struct Simulator::Impl {
   StepOutput out;
 
   Impl(const World& w, SimOptions opt, std::uint64_t seed, std::vector<SimEvent> injected)
-      : o((opt.validate(), opt)), photo(opt.photo), g(w.geometry()), rng(seed) {
+      : o((opt.validate(), opt)),
+        photo(opt.photo),
+        g(w.geometry()),
+        laser_rng(seed, Source::kLaser),
+        tilted_rng(seed, Source::kTiltedLaser),
+        odom_rng(seed, Source::kOdometry),
+        slip_rng(seed, Source::kSlip),
+        rocking_rng(seed, Source::kRocking),
+        escape_rng(seed, Source::kEscape),
+        victim_rng(seed, Source::kVictimSensor),
+        phantom_rng(seed, Source::kPhantoms),
+        photo_rng(seed, Source::kPhotos),
+        stall_key(sourceKey(seed, Source::kStallOnset)) {
     const std::size_t n = static_cast<std::size_t>(g.width) * g.height;
     block.assign(n, kFree);
     ground_m.assign(n, 0.0f);
     rough.assign(n, 0.0f);
     hole.assign(n, 0);
+    entries.assign(n, 0);
     const auto& terr = w.terrain();
     for (std::size_t i = 0; i < n; ++i) {
       const auto v = w.walls().data[i];
       block[i] = v == 100 ? kWall : (v < 0 ? kOutside : kFree);
       if (terr.height) ground_m[i] = static_cast<float>(terr.height->data[i] * terr.height_scale_m);
       if (terr.roughness) rough[i] = static_cast<float>(terr.roughness->data[i] / 255.0);
+      surface_m.push_back(ground_m[i]);
       if (terr.holes && terr.holes->data[i] < Terrain::kHoleBelow) {
         hole[i] = 1;
         ground_m[i] -= static_cast<float>(o.hole_depth_m);
@@ -338,6 +400,24 @@ struct Simulator::Impl {
   bool holeAt(double x, double y) const {
     const long i = cellIndex(x, y);
     return i >= 0 && hole[i];
+  }
+  /// The ground a wheel rolls on at (x, y): bilinear between the cells' centres, so that a ramp
+  /// is a plane and a step a ramp one cell long; a hole is bridged at its rim's height (a robot
+  /// whose centre enters it falls). Cells beyond the border repeat the border's.
+  double surfaceAt(double x, double y) const {
+    const double fx = (x - g.origin_x_m) / g.resolution_m - 0.5;
+    const double fy = (y - g.origin_y_m) / g.resolution_m - 0.5;
+    const double x0 = std::clamp(std::floor(fx), -1.0, static_cast<double>(g.width));
+    const double y0 = std::clamp(std::floor(fy), -1.0, static_cast<double>(g.height));
+    const double tx = std::clamp(fx - x0, 0.0, 1.0), ty = std::clamp(fy - y0, 0.0, 1.0);
+    const auto at = [&](double cx, double cy) {
+      const int ix = static_cast<int>(std::clamp(cx, 0.0, g.width - 1.0));
+      const int iy = static_cast<int>(std::clamp(cy, 0.0, g.height - 1.0));
+      return static_cast<double>(surface_m[static_cast<std::size_t>(iy) * g.width + ix]);
+    };
+    const double low = at(x0, y0) + tx * (at(x0 + 1, y0) - at(x0, y0));
+    const double high = at(x0, y0 + 1) + tx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
+    return low + ty * (high - low);
   }
 
   /// Number of wall or outside cells the footprint at (x, y) overlaps.
@@ -544,18 +624,93 @@ struct Simulator::Impl {
     }
   }
 
-  /// Terrain slope under the footprint along (pitch, nose up positive) and across (roll, left
-  /// side up positive) the heading; 0 where a sample is not floor.
-  void terrainTilt(double& pitch, double& roll) const {
-    const double r = o.robot_radius_m, c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+  /// The body's tilt on the terrain with its centre at (x, y), heading yaw: the slope of the
+  /// ground surface between the footprint's front and back edge (pitch, nose up positive) and
+  /// between its left and right edge (roll, left side up positive); 0 where a sample is not
+  /// floor. The footprint's edge stands for where the wheels touch (docs/simulation.md).
+  void terrainTilt(double x, double y, double yaw, double& pitch, double& roll) const {
+    const double r = o.robot_radius_m, c = std::cos(yaw), s = std::sin(yaw);
     auto slope = [&](double ux, double uy) {
-      const double fx = pose.x_m + r * ux, fy = pose.y_m + r * uy;
-      const double bx = pose.x_m - r * ux, by = pose.y_m - r * uy;
+      const double fx = x + r * ux, fy = y + r * uy;
+      const double bx = x - r * ux, by = y - r * uy;
       if (!floorAt(fx, fy) || !floorAt(bx, by)) return 0.0;
-      return std::atan2(groundAt(fx, fy) - groundAt(bx, by), 2.0 * r);
+      return std::atan2(surfaceAt(fx, fy) - surfaceAt(bx, by), 2.0 * r);
     };
     pitch = slope(c, s);
     roll = slope(-s, c);
+  }
+  void terrainTilt(double& pitch, double& roll) const {
+    terrainTilt(pose.x_m, pose.y_m, pose.yaw_rad, pitch, roll);
+  }
+
+  /// Does the body tip over about one axis (docs/simulation.md, "Roll-over")? `tilt` is the
+  /// body's angle about it, `rate` how fast the terrain turns it (rad/s, same sign convention),
+  /// `half_base` the distance from the centre to the wheels' contact line it would tip over.
+  /// Statically when the centre of mass is past that line; dynamically when the rotational
+  /// energy of the rate, about the contact line, lifts the centre of mass past it.
+  bool tipsAbout(double tilt, double rate, double half_base) const {
+    const double margin = std::atan2(half_base, o.com_height_m) - std::fabs(tilt);
+    if (margin <= 0.0) return true;
+    const double toward = tilt >= 0.0 ? rate : -rate;
+    if (toward <= 0.0) return false;
+    const double arm = std::hypot(half_base, o.com_height_m);
+    const double inertia = arm * arm + o.body_gyration_m * o.body_gyration_m;  // per unit mass
+    return 0.5 * inertia * toward * toward >= kGravity_mps2 * arm * (1.0 - std::cos(margin));
+  }
+
+  /// The body's pitch and roll this step (pitch_rad, roll_rad): the terrain's, and rubble rocking
+  /// it at random (rock_pitch_rad, rock_roll_rad), more at speed.
+  void rock(double speed_frac) {
+    double tp = 0.0, tr = 0.0;
+    terrainTilt(tp, tr);
+    const double sigma = o.tilt_rough_std_rad * roughAt(pose.x_m, pose.y_m) *
+                         (o.tilt_speed_floor + (1.0 - o.tilt_speed_floor) * speed_frac);
+    rock_pitch_rad = sigma * rocking_rng.normal();
+    rock_roll_rad = sigma * rocking_rng.normal();
+    pitch_rad = tp + rock_pitch_rad;
+    roll_rad = tr + rock_roll_rad;
+  }
+
+  /// Roll-over during a step that moved the robot from (x0, y0) to its pose at `v` (signed, m/s,
+  /// along the heading). Checked every 1/8 cell along the way, so that no speed steps over a
+  /// narrow place where it would tip: the body's tilt (the terrain's plus this step's rocking)
+  /// and the rate at which the terrain turns it, v times the change of the terrain's tilt per
+  /// metre along the path (over one cell, centred).
+  bool rollsOver(double x0, double y0, double v) const {
+    const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+    const double h = 0.5 * g.resolution_m;
+    const double dx = pose.x_m - x0, dy = pose.y_m - y0;
+    const int n =
+        std::max(1, static_cast<int>(std::ceil(std::hypot(dx, dy) / (g.resolution_m / 8.0))));
+    for (int k = 1; k <= n; ++k) {
+      const double x = x0 + dx * k / n, y = y0 + dy * k / n;
+      double tp = 0.0, tr = 0.0, fp = 0.0, fr = 0.0, bp = 0.0, br = 0.0;
+      terrainTilt(x, y, pose.yaw_rad, tp, tr);
+      terrainTilt(x + h * c, y + h * s, pose.yaw_rad, fp, fr);
+      terrainTilt(x - h * c, y - h * s, pose.yaw_rad, bp, br);
+      const double pitch_rate = v * (fp - bp) / (2.0 * h), roll_rate = v * (fr - br) / (2.0 * h);
+      if (tipsAbout(tp + rock_pitch_rad, pitch_rate, o.wheelbase_m / 2.0) ||
+          tipsAbout(tr + rock_roll_rad, roll_rate, o.track_width_m / 2.0))
+        return true;
+    }
+    return false;
+  }
+
+  /// The robot's centre has just entered cell c at (x, y), heading yaw, driving at v: does a
+  /// stall begin? Drawn by place (docs/simulation.md, "Stalls"): a uniform number from (seed,
+  /// cell, how often the cell was entered before) against the chance of a stall while crossing
+  /// it, 1 - exp(-rate * cell / |v|), so two robots that cross the same cell meet the same luck.
+  bool stallOnEntry(long c, double v, double x, double y, double yaw) {
+    const double u = unitOf(mix(mix(stall_key ^ static_cast<std::uint64_t>(c)) + entries[c]++));
+    double tp = 0.0, tr = 0.0;
+    terrainTilt(x, y, yaw, tp, tr);
+    const double slope = std::max(std::fabs(tp), std::fabs(tr));
+    const double hardness =
+        rough[c] + o.stall_slope_weight * std::min(1.0, slope / o.big_ramp_slope_rad);
+    const double speed = std::fabs(v);
+    const double rate = o.stall_rate_per_s * o.hazard_scale * hardness *
+                        std::pow(speed / o.stall_ref_speed_mps, o.stall_speed_exponent);
+    return rate > 0.0 && speed > 0.0 && u < 1.0 - std::exp(-rate * g.resolution_m / speed);
   }
 
   void endMission(Fate f, double at_s) {
@@ -566,10 +721,10 @@ struct Simulator::Impl {
   }
 
   void integrateOdometry(double ds_wheel, double dth_wheel) {
-    const double ds = ds_wheel * (1.0 + o.odom_trans_noise_fraction * normal(rng));
+    const double ds = ds_wheel * (1.0 + o.odom_trans_noise_fraction * odom_rng.normal());
     const double dth =
-        dth_wheel * (1.0 + o.odom_rot_noise_fraction * normal(rng)) +
-        o.odom_rot_noise_rad_per_sqrt_m * std::sqrt(std::fabs(ds_wheel)) * normal(rng) +
+        dth_wheel * (1.0 + o.odom_rot_noise_fraction * odom_rng.normal()) +
+        o.odom_rot_noise_rad_per_sqrt_m * std::sqrt(std::fabs(ds_wheel)) * odom_rng.normal() +
         o.odom_yaw_bias_rad_per_m * std::fabs(ds_wheel);
     const double mid = odom.yaw_rad + dth / 2.0;
     odom.x_m += ds * std::cos(mid);
@@ -577,7 +732,10 @@ struct Simulator::Impl {
     odom.yaw_rad = wrap(odom.yaw_rad + dth);
   }
 
-  void move(double v, double w) {
+  /// Moves the robot one step under (v, w) and returns the distance it moved along its
+  /// heading (signed; 0 while stalled). Stall onsets are drawn as its centre enters cells; a
+  /// stall stops it in the cell it began in.
+  double move(double v, double w) {
     const double dt = o.dt_s;
     const double ds_cmd = v * dt, dth_cmd = w * dt;
     const double r_here = roughAt(pose.x_m, pose.y_m);
@@ -585,16 +743,19 @@ struct Simulator::Impl {
       // Wheels spin in place: odometry believes it moves, the robot does not.
       integrateOdometry(ds_cmd, dth_cmd);
       if (!jam_until_s) tryEscape(v, w);  // a jam holds until its time is up
-      return;
+      return 0.0;
     }
-    const double slip = o.slip_max_fraction * r_here * uniform(rng);
-    const double slip_rot = o.slip_max_fraction * r_here * uniform(rng);
+    const double slip = o.slip_max_fraction * r_here * slip_rng.uniform();
+    const double slip_rot = o.slip_max_fraction * r_here * slip_rng.uniform();
     const double ds = ds_cmd * (1.0 - slip), dth = dth_cmd * (1.0 - slip_rot);
     const double mid = pose.yaw_rad + dth / 2.0;
     const int n_sub =
         std::max(1, static_cast<int>(std::ceil(std::fabs(ds) / (0.5 * g.resolution_m))));
+    const double t_end = t_s + dt;
     int cur = overlap(pose.x_m, pose.y_m);
+    long cell = cellIndex(pose.x_m, pose.y_m);
     int done = 0;
+    bool stall_began = false;
     double x = pose.x_m, y = pose.y_m;
     for (int k = 1; k <= n_sub; ++k) {
       const double nx = pose.x_m + ds * k / n_sub * std::cos(mid);
@@ -609,36 +770,33 @@ struct Simulator::Impl {
       y = ny;
       done = k;
       if (holeAt(x, y)) break;
+      const long c = cellIndex(x, y);
+      if (c != cell && c >= 0) {
+        cell = c;
+        if (stallOnEntry(c, v, x, y, mid)) {
+          stall_began = true;
+          break;
+        }
+      }
     }
-    const double moved = std::fabs(ds) * done / n_sub;
-    distance_m += moved;
+    const double moved = ds * done / n_sub;
+    distance_m += std::fabs(moved);
     pose.x_m = x;
     pose.y_m = y;
     pose.yaw_rad = wrap(pose.yaw_rad + dth);
-    // Against a wall the wheels stop: odometry counts only the free part.
-    integrateOdometry(ds_cmd * done / n_sub, dth_cmd);
+    // Against a wall the wheels stop: odometry counts only the free part. Caught by a stall, they
+    // spin on: odometry counts the whole command.
+    integrateOdometry(stall_began ? ds_cmd : ds_cmd * done / n_sub, dth_cmd);
 
-    const double t_end = t_s + dt;
     if (holeAt(pose.x_m, pose.y_m)) {
       endMission(Fate::kFellInHole, t_end);
-      return;
+      return moved;
     }
-    double tp = 0.0, tr = 0.0;
-    terrainTilt(tp, tr);
-    const double slope = std::max(std::fabs(tp), std::fabs(tr));
-    if (slope >= o.big_ramp_slope_rad && std::fabs(v) > o.big_ramp_max_speed_mps) {
-      endMission(Fate::kRolledOver, t_end);
-      return;
-    }
-    const double r_new = roughAt(pose.x_m, pose.y_m);
-    const double hardness =
-        r_new + o.stall_slope_weight * std::min(1.0, slope / o.big_ramp_slope_rad);
-    const double rate = o.stall_rate_per_s * o.hazard_scale * hardness *
-                        std::pow(std::fabs(v) / o.stall_ref_speed_mps, o.stall_speed_exponent);
-    if (rate > 0.0 && uniform(rng) < 1.0 - std::exp(-rate * dt)) {
+    if (stall_began) {
       stalled = true;
       stalls.push_back({t_end, std::nullopt});
     }
+    return moved;
   }
 
   void tryEscape(double v, double w) {
@@ -646,7 +804,7 @@ struct Simulator::Impl {
     const double speed = std::exp(-std::fabs(v) / o.escape_speed_scale_mps);
     const double rate = o.escape_rate_per_s / o.hazard_scale * speed *
                         (o.escape_variety_floor + (1.0 - o.escape_variety_floor) * variety);
-    if (uniform(rng) < 1.0 - std::exp(-rate * o.dt_s)) {
+    if (escape_rng.uniform() < 1.0 - std::exp(-rate * o.dt_s)) {
       stalled = false;
       stalls.back().end_s = t_s + o.dt_s;
     }
@@ -669,7 +827,7 @@ struct Simulator::Impl {
       const RayHit h = cast(pose.x_m, pose.y_m, z0, pose.yaw_rad + phi, tan_e,
                             o.laser_range_m * std::cos(e), true);
       if (h.kind == RayKind::kMiss) continue;
-      const double range = h.t_m / std::cos(e) + sigma * normal(rng);
+      const double range = h.t_m / std::cos(e) + sigma * laser_rng.normal();
       if (range < o.laser_range_m) s.ranges_m[i] = static_cast<float>(std::max(0.0, range));
     }
   }
@@ -691,10 +849,11 @@ struct Simulator::Impl {
             {pose.x_m + hmax * std::cos(psi), pose.y_m + hmax * std::sin(psi), z0 + hmax * tan_e});
         continue;
       }
-      const double t = std::max(0.0, h.t_m + o.tilted_noise_std_m * std::cos(e) * normal(rng));
+      const double t =
+          std::max(0.0, h.t_m + o.tilted_noise_std_m * std::cos(e) * tilted_rng.normal());
       Point3d p{pose.x_m + t * std::cos(psi), pose.y_m + t * std::sin(psi), z0 + t * tan_e};
       if (h.kind == RayKind::kGroundHit)
-        p.z_m += o.rubble_height_std_m * rough[h.cell] * normal(rng);
+        p.z_m += o.rubble_height_std_m * rough[h.cell] * tilted_rng.normal();
       tw.hits.push_back(p);
     }
   }
@@ -711,10 +870,11 @@ struct Simulator::Impl {
       const double q = d / range;
       const double p =
           o.victim_detect_max_prob * (1.0 - std::clamp(v.occlusion, 0.0, 1.0)) * (1.0 - q * q);
-      if (uniform(rng) >= p) continue;
+      if (victim_rng.uniform() >= p) continue;
       const double sigma = o.victim_pos_noise_std_m * (1.0 + q);
-      out.detections.push_back({v.id, v.x_m + sigma * normal(rng), v.y_m + sigma * normal(rng),
-                                std::max(0.0, v.z_m + o.victim_z_noise_std_m * normal(rng))});
+      out.detections.push_back(
+          {v.id, v.x_m + sigma * victim_rng.normal(), v.y_m + sigma * victim_rng.normal(),
+           std::max(0.0, v.z_m + o.victim_z_noise_std_m * victim_rng.normal())});
       reported_victims.insert(v.id);
     }
     // Clutter: mean roughness of visible floor points sampled in the field of view.
@@ -722,8 +882,8 @@ struct Simulator::Impl {
     std::vector<double> weights;
     double sum = 0.0;
     for (int k = 0; k < o.clutter_samples; ++k) {
-      const double rr = range * std::sqrt(uniform(rng));
-      const double a = pose.yaw_rad + (2.0 * uniform(rng) - 1.0) * half_fov;
+      const double rr = range * std::sqrt(phantom_rng.uniform());
+      const double a = pose.yaw_rad + (2.0 * phantom_rng.uniform() - 1.0) * half_fov;
       const double x = pose.x_m + rr * std::cos(a), y = pose.y_m + rr * std::sin(a);
       if (!floorAt(x, y) || !lineOfSight(pose.x_m, pose.y_m, x, y)) continue;
       pts.emplace_back(x, y);
@@ -733,22 +893,24 @@ struct Simulator::Impl {
     const double clutter = pts.empty() ? 0.0 : sum / pts.size();
     const double lambda =
         o.false_positive_base_per_run + o.false_positive_clutter_per_run * clutter;
-    const int n_fp = std::poisson_distribution<int>(lambda)(rng);
+    const int n_fp = std::poisson_distribution<int>(lambda)(phantom_rng.engine);
     for (int k = 0; k < n_fp && !pts.empty(); ++k) {
       std::size_t pick = 0;
       if (sum > 0.0) {
-        double u = uniform(rng) * sum;
+        double u = phantom_rng.uniform() * sum;
         while (pick + 1 < pts.size() && u >= weights[pick]) u -= weights[pick++];
       } else {
-        pick = std::min(pts.size() - 1, static_cast<std::size_t>(uniform(rng) * pts.size()));
+        pick =
+            std::min(pts.size() - 1, static_cast<std::size_t>(phantom_rng.uniform() * pts.size()));
       }
       const Point3d phantom{pts[pick].first, pts[pick].second,
-                            o.false_positive_max_z_m * uniform(rng)};
+                            o.false_positive_max_z_m * phantom_rng.uniform()};
       const int id = next_fp_id++;
       false_positives[id] = phantom;
-      out.detections.push_back({id, phantom.x_m + o.victim_pos_noise_std_m * normal(rng),
-                                phantom.y_m + o.victim_pos_noise_std_m * normal(rng),
-                                std::max(0.0, phantom.z_m + o.victim_z_noise_std_m * normal(rng))});
+      out.detections.push_back(
+          {id, phantom.x_m + o.victim_pos_noise_std_m * phantom_rng.normal(),
+           phantom.y_m + o.victim_pos_noise_std_m * phantom_rng.normal(),
+           std::max(0.0, phantom.z_m + o.victim_z_noise_std_m * phantom_rng.normal())});
     }
   }
 };
@@ -799,8 +961,16 @@ const StepOutput& Simulator::step(const SimCommand& command) {
   m.prev = {v, w};
 
   const double r_before = m.roughAt(m.pose.x_m, m.pose.y_m);
-  m.move(v, w);
-  if (m.stalled && m.t_s + o.dt_s - m.stalls.back().start_s >= o.stall_unsolvable_after_s - 1e-9)
+  const double x0 = m.pose.x_m, y0 = m.pose.y_m;
+  const double moved = m.move(v, w);
+  const double speed_frac = std::fabs(v) / o.max_speed_mps;
+  if (m.fate == Fate::kAlive) {
+    m.rock(speed_frac);
+    if (moved != 0.0 && m.rollsOver(x0, y0, moved / o.dt_s))
+      m.endMission(Fate::kRolledOver, m.t_s + o.dt_s);
+  }
+  if (m.fate == Fate::kAlive && m.stalled &&
+      m.t_s + o.dt_s - m.stalls.back().start_s >= o.stall_unsolvable_after_s - 1e-9)
     m.endMission(Fate::kStallTimeout, m.stalls.back().start_s);
 
   const double wheel_m = std::fabs(v) * o.dt_s;
@@ -816,13 +986,6 @@ const StepOutput& Simulator::step(const SimCommand& command) {
   }
 
   const double r_here = m.roughAt(m.pose.x_m, m.pose.y_m);
-  const double speed_frac = std::fabs(v) / o.max_speed_mps;
-  double tp = 0.0, tr = 0.0;
-  m.terrainTilt(tp, tr);
-  const double sigma_tilt = o.tilt_rough_std_rad * r_here *
-                            (o.tilt_speed_floor + (1.0 - o.tilt_speed_floor) * speed_frac);
-  m.pitch_rad = tp + sigma_tilt * m.normal(m.rng);
-  m.roll_rad = tr + sigma_tilt * m.normal(m.rng);
   // A dropped-out sensor reports nothing (sensor_dropout events).
   if (m.faultAt(SimEventType::kSensorDropout, m.t_s, kSensorLaser))
     m.out.scan.ranges_m.clear();
@@ -860,7 +1023,7 @@ PhotoResult Simulator::takePhoto(int id) {
   r.in_view =
       r.distance_m <= m.o.photo_max_range_m && m.lineOfSight(m.pose.x_m, m.pose.y_m, tx, ty);
   auto& photos = m.photos[id];
-  const auto u01 = [&m] { return m.uniform(m.rng); };
+  const auto u01 = [&m] { return m.photo_rng.uniform(); };
   if (r.in_view) {
     const double bearing = std::atan2(m.pose.y_m - ty, m.pose.x_m - tx);
     // A false positive shows nothing: its shots have chance 0, whatever the viewpoint.

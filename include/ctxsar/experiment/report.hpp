@@ -29,10 +29,11 @@ inline constexpr const char* kContextFree = "context_free";
 
 /// The version of what a mission measures: bumped when a change of the simulator's or the robot's
 /// models changes the missions of every seed (2: the photo model and the navigator's stall
-/// recovery of 2026-12-22). campaign.json and sweep.json record it (a folder without it is
-/// version 1), and a resume of a folder of another version is refused, so that one folder never
-/// mixes missions of two models.
-inline constexpr int kModelVersion = 2;
+/// recovery of 2026-12-22; 3: roll-over from the base's stability, stalls drawn by place and a
+/// random stream per source, also 2026-12-22). campaign.json and sweep.json record it (a folder
+/// without it is version 1), and a resume of a folder of another version is refused, so that one
+/// folder never mixes missions of two models.
+inline constexpr int kModelVersion = 3;
 
 /// The paper's checkpoints: 5, 10 and 15 minutes, in seconds.
 inline constexpr int kCheckpointsS[] = {300, 600, 900};

@@ -55,7 +55,7 @@ struct SimCommand {
 enum class Fate {
   kAlive,         ///< still running
   kFellInHole,    ///< the robot's centre entered a hole
-  kRolledOver,    ///< a big ramp taken above big_ramp_max_speed_mps
+  kRolledOver,    ///< the body tipped past its stability limit (docs/simulation.md, "Roll-over")
   kStallTimeout,  ///< a stall not escaped within stall_unsolvable_after_s
 };
 
@@ -95,6 +95,11 @@ struct SimOptions {
   double robot_radius_m = 0.3;   ///< circular footprint
   double max_speed_mps = 1.5;    ///< |v| is clamped to this
   double max_omega_radps = 2.0;  ///< |ω| is clamped to this
+  // Stability of a P3-AT-class base (docs/simulation.md, "Roll-over").
+  double track_width_m = 0.40;     ///< between the left and right wheels' contact lines
+  double wheelbase_m = 0.27;       ///< between the front and rear axles
+  double com_height_m = 0.25;      ///< centre of mass above the ground, sensors and payload on
+  double body_gyration_m = 0.165;  ///< radius of gyration about the centre of mass
   // Slip and odometry.
   double slip_max_fraction = 0.3;  ///< on roughness 1, up to this share of wheel travel is lost
   double odom_trans_noise_fraction = 0.02;  ///< std of the relative error of each step's distance
@@ -148,15 +153,14 @@ struct SimOptions {
   double stall_ref_speed_mps = 1.0;
   double stall_speed_exponent = 2.0;
   double stall_slope_weight = 0.5;  ///< a slope of big_ramp_slope_rad counts as this much roughness
-  double big_ramp_slope_rad = 15.0 * M_PI / 180.0;
-  double big_ramp_max_speed_mps = 0.4;   ///< faster on a big ramp: rollover
-  double escape_rate_per_s = 0.5;        ///< escape rate of ideal manoeuvring
-  double escape_speed_scale_mps = 0.25;  ///< escape falls as exp(-|v| / this)
-  double escape_variety_floor = 0.05;    ///< share of escape left to monotonous commands
-  double escape_variety_tau_s = 2.0;     ///< memory of command changes
-  double escape_dv_ref_mps = 0.1;        ///< a change of v this large is full variety
-  double escape_domega_ref_radps = 0.5;  ///< a change of ω this large is full variety
-  double escape_min_v_mps = 0.02;        ///< below this and escape_min_omega_radps: no attempt
+  double big_ramp_slope_rad = 15.0 * M_PI / 180.0;  ///< the slope that counts fully in hardness
+  double escape_rate_per_s = 0.5;                   ///< escape rate of ideal manoeuvring
+  double escape_speed_scale_mps = 0.25;             ///< escape falls as exp(-|v| / this)
+  double escape_variety_floor = 0.05;               ///< share of escape left to monotonous commands
+  double escape_variety_tau_s = 2.0;                ///< memory of command changes
+  double escape_dv_ref_mps = 0.1;                   ///< a change of v this large is full variety
+  double escape_domega_ref_radps = 0.5;             ///< a change of ω this large is full variety
+  double escape_min_v_mps = 0.02;  ///< below this and escape_min_omega_radps: no attempt
   double escape_min_omega_radps = 0.05;
   double stall_unsolvable_after_s = 60.0;
   /// The sensitivity study's one knob (docs/simulation.md, "The hazard scale"): stall onsets are

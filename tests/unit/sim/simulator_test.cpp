@@ -242,27 +242,65 @@ TEST(Simulator, AHoleEndsTheMission) {
   EXPECT_EQ(sim.truePose(), pose);
 }
 
-TEST(Simulator, ABigRampTakenFastRollsTheRobotOver) {
-  auto run = [](double v) {
+// Roll-over follows the base's stability (docs/simulation.md, "Roll-over"): with the default
+// P3-AT-class geometry the static pitch limit is atan(0.135 / 0.25) = 28.4 deg and the lateral one
+// atan(0.20 / 0.25) = 38.7 deg; below them, the pitch rate of a slope change taken fast tips it.
+namespace {
+/// A ramp of `slope_deg` rising along +x from x = 8 m (cells of 0.1 m, heights of 1 cm), the
+/// robot 2 m before its foot, facing it.
+WorldSpec rampWorld(double slope_deg) {
+  WorldSpec s;
+  s.w_m = 20.0;
+  s.height = [slope_deg](double x, double) {
+    const double h = std::clamp((x - 8.0) * std::tan(slope_deg * M_PI / 180.0), 0.0, 2.5);
+    return static_cast<std::uint8_t>(std::lround(h / 0.01));
+  };
+  s.start = {6.0, 5.0, 0.0};  // 2 m before the foot
+  return s;
+}
+/// Drives straight at v (heading yaw) for 30 s or until the mission ends: how many of 20 seeds
+/// rolled over.
+int rolledOver(const World& w, double v, int seeds = 20) {
+  int rolled = 0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    Simulator sim(w, fastOptions(), static_cast<std::uint64_t>(seed));
+    for (int k = 0; k < 300 && sim.alive(); ++k) sim.step({v, 0.0});
+    rolled += sim.fate() == Fate::kRolledOver;
+  }
+  return rolled;
+}
+}  // namespace
+
+TEST(Simulator, ASlopePastTheStaticLimitTipsTheRobotAtAnySpeed) {
+  const World steep = makeWorld(rampWorld(32.0));  // past 28.4 deg
+  EXPECT_EQ(rolledOver(steep, 0.1), 20);
+  const World climbable = makeWorld(rampWorld(19.3));  // the P3-AT's rated 35 % grade
+  EXPECT_EQ(rolledOver(climbable, 0.3), 0);
+  EXPECT_EQ(rolledOver(climbable, 1.0), 0);
+  // Across a slope the track width holds it up to 38.7 deg: a 32 deg side slope is safe, 42 is
+  // not. The robot drives along y on a slope rising along x.
+  for (const auto& [slope_deg, expected] : {std::pair{32.0, 0}, std::pair{42.0, 5}}) {
     WorldSpec s;
     s.w_m = 20.0;
-    // 20 deg ramp from x = 8 to x = 10 (0.73 m rise), flat above.
-    s.height = [](double x, double) {
-      const double h = std::clamp((x - 8.0) * std::tan(20.0 * M_PI / 180.0), 0.0, 0.73);
-      return static_cast<std::uint8_t>(std::lround(h / 0.01));
+    s.height_scale_m = 0.05;
+    s.height = [slope = slope_deg](double x, double) {
+      return static_cast<std::uint8_t>(std::lround(x * std::tan(slope * M_PI / 180.0) / 0.05));
     };
-    const World w = makeWorld(s);
-    int rolled = 0;
-    for (std::uint64_t seed = 0; seed < 20; ++seed) {
-      Simulator sim(w, fastOptions(), seed);
-      for (int k = 0; k < 300 && sim.alive(); ++k) sim.step({v, 0.0});
-      rolled += sim.fate() == Fate::kRolledOver;
-    }
-    return rolled;
-  };
-  // Fast, the robot rolls over unless the ramp's foot stalls it first (slopes add to hardness).
-  EXPECT_GE(run(1.0), 14);
-  EXPECT_EQ(run(0.3), 0);
+    s.start = {5.0, 2.0, M_PI / 2};
+    EXPECT_EQ(rolledOver(makeWorld(s), 0.3, 5), expected) << slope_deg << " deg side slope";
+  }
+}
+
+TEST(Simulator, ASlopeChangeTakenFastTipsTheRobot) {
+  // 26 deg: statically safe (2.4 deg of margin), but entering it the nose pitches up at v times
+  // the change of slope per metre; the rotational energy of that lifts the centre of mass past
+  // the rear axle from about 0.65 m/s (measured on this ramp).
+  const World w = makeWorld(rampWorld(26.0));
+  EXPECT_EQ(rolledOver(w, 0.2), 0);
+  EXPECT_EQ(rolledOver(w, 0.5), 0);
+  // Fast, it tips unless the ramp's foot stalls it first (slopes add to hardness).
+  EXPECT_GE(rolledOver(w, 1.0), 16);
+  EXPECT_GE(rolledOver(w, 1.5), 16);
 }
 
 TEST(Simulator, StallProbabilityGrowsWithSpeedAndRoughness) {
@@ -362,7 +400,8 @@ TEST(PhotoModel, VictimPhotosDrawTheModelsFormula) {
           VictimPhotos photos;
           bool shown = false;
           for (int shot = 0; shot < k; ++shot) {
-            const double bearing = distinct ? shot * 1.0 : 0.01 * shot;  // 57 deg apart, or one place
+            const double bearing =
+                distinct ? shot * 1.0 : 0.01 * shot;  // 57 deg apart, or one place
             shown |= photos.shoot(bearing, q, occlusion, kSeparation, u01).shows_victim;
           }
           EXPECT_EQ(photos.distinctViewpoints(), distinct ? k : 1);
@@ -372,7 +411,8 @@ TEST(PhotoModel, VictimPhotosDrawTheModelsFormula) {
                                          : (1.0 - occlusion) * (1.0 - std::pow(1.0 - q, k));
         const double se = std::sqrt(expected * (1.0 - expected) / kVictims);
         EXPECT_NEAR(static_cast<double>(photographed) / kVictims, expected, 3.0 * se)
-            << "occlusion " << occlusion << ", k " << k << (distinct ? " viewpoints" : " shots from one viewpoint");
+            << "occlusion " << occlusion << ", k " << k
+            << (distinct ? " viewpoints" : " shots from one viewpoint");
       }
     }
   }
@@ -684,4 +724,81 @@ TEST(Simulator, SkippingRayCastGivesExactlyThePlainCastsOutputsOnTheDefaultWorld
     ASSERT_TRUE(plain.step(cmd) == fast.step(cmd)) << "step " << k;
   }
   EXPECT_GT(plain.distanceTravelled(), 5.0);
+}
+
+// Common random numbers (docs/simulation.md, "Random numbers"): every source draws from its own
+// stream, and stall onsets are drawn by place. A laser with twice the beams draws twice the
+// range noise, and nothing else moves: the same scripted commands meet the same stalls, the same
+// detections and the same photos.
+TEST(Simulator, ALaserWithMoreBeamsChangesNoOtherSourcesLuck) {
+  WorldSpec s;
+  s.w_m = 30.0;
+  s.h_m = 20.0;
+  s.roughness = [](double x, double y) {
+    return static_cast<std::uint8_t>(x > 8.0 && x < 20.0 && y > 4.0 ? 180 : 0);
+  };
+  s.victims = {{0, 10.0, 8.0, 0.3, 0.4}, {1, 16.0, 12.0, 1.2, 0.1}, {2, 22.0, 6.0, 0.0, 0.6}};
+  s.start = {3.0, 8.0, 0.0};
+  const World w = makeWorld(s);
+  struct Trace {
+    std::vector<StallInterval> stalls;
+    std::vector<std::vector<VictimDetection>> detections;
+    std::vector<bool> photos;
+    std::vector<double> photo_chances;
+    std::vector<ctxsar::robot::Pose2D> poses;
+    double ttl = -1.0;
+  };
+  auto run = [&](int beams) {
+    SimOptions o;
+    o.laser_beams = beams;
+    Simulator sim(w, o, 77);
+    Trace t;
+    for (int k = 0; k < 3000 && sim.alive(); ++k) {
+      // Wander, and wriggle while stalled, as a scripted robot would.
+      const SimCommand c = sim.stalled() ? SimCommand{(k / 3) % 2 ? 0.15 : -0.15, 0.4}
+                                         : SimCommand{0.7, 0.5 * std::sin(k * 0.013)};
+      const auto& out = sim.step(c);
+      t.poses.push_back(sim.truePose());
+      if (!out.victim_sensor_ran) continue;
+      t.detections.push_back(out.detections);
+      for (const auto& d : out.detections) {
+        const auto photo = sim.takePhoto(d.id);
+        t.photos.push_back(photo.shows_victim);
+        t.photo_chances.push_back(photo.probability);
+      }
+    }
+    t.stalls = sim.stalls();
+    t.ttl = sim.timeToLive().value_or(-1.0);
+    return t;
+  };
+  const Trace a = run(271), b = run(541);
+  ASSERT_FALSE(a.stalls.empty());  // the script does meet stalls and victims
+  ASSERT_GT(a.photos.size(), 5u);
+  EXPECT_EQ(a.stalls, b.stalls);
+  EXPECT_EQ(a.detections, b.detections);
+  EXPECT_EQ(a.photos, b.photos);
+  EXPECT_EQ(a.photo_chances, b.photo_chances);
+  EXPECT_EQ(a.poses, b.poses);
+  EXPECT_EQ(a.ttl, b.ttl);
+}
+
+// Stalls by place: the luck of a cell is the same whatever drove there before, so two robots
+// that reach the same rubble by different paths meet the same stall in it.
+TEST(Simulator, StallsAreDrawnByPlace) {
+  WorldSpec s;
+  s.w_m = 30.0;
+  s.roughness = [](double x, double) { return static_cast<std::uint8_t>(x > 15.0 ? 255 : 0); };
+  // Two approaches over smooth floor from different starts at different speeds (so a different
+  // number of steps, and of odometry draws, before the rubble), then straight on into it at 1 m/s:
+  // in the rubble the slip differs too, but each robot enters the same cells in the same order.
+  auto stallAt = [&](bool detour) {
+    s.start = {detour ? 3.0 : 8.0, 5.0, 0.0};
+    Simulator sim(makeWorld(s), fastOptions(), 5);
+    for (int k = 0; k < 400 && sim.truePose().x_m < 12.0; ++k) sim.step({detour ? 0.4 : 1.2, 0.0});
+    for (int k = 0; k < 400 && sim.alive() && !sim.stalled(); ++k) sim.step({1.0, 0.0});
+    return sim.stalled() ? std::floor(sim.truePose().x_m / 0.1) : -1.0;
+  };
+  const double a = stallAt(false), b = stallAt(true);
+  EXPECT_GT(a, 150.0);  // in the rubble
+  EXPECT_EQ(a, b);
 }
