@@ -48,7 +48,7 @@ enum class Source : std::uint64_t {
   kVictimSensor,
   kPhantoms,  // false positives: the clutter samples and the phantoms themselves
   kPhotos,
-  kStallOnset,  // drawn by place, not from an engine (Impl::stallOnEntry)
+  kStallOnset,  // drawn by place, not from an engine (Impl::stallExposure)
 };
 
 /// SplitMix64's finaliser: a bijection of 64-bit words whose outputs pass as independent.
@@ -196,6 +196,9 @@ struct Simulator::Impl {
       phantom_rng, photo_rng;
   std::uint64_t stall_key;             // sourceKey(seed, kStallOnset): stall onsets by place
   std::vector<std::uint32_t> entries;  // per cell: how often the robot's centre has entered it
+  long visit_cell = -1;                // the cell of the present visit (-1: a new one begins)
+  double visit_threshold = 0.0;        // -ln(1 - u) of the visit's uniform number
+  double visit_hazard = 0.0;           // the visit's hazard so far
 
   double t_s = 0.0;
   robot::Pose2D pose, odom;
@@ -696,21 +699,34 @@ struct Simulator::Impl {
     return false;
   }
 
-  /// The robot's centre has just entered cell c at (x, y), heading yaw, driving at v: does a
-  /// stall begin? Drawn by place (docs/simulation.md, "Stalls"): a uniform number from (seed,
-  /// cell, how often the cell was entered before) against the chance of a stall while crossing
-  /// it, 1 - exp(-rate * cell / |v|), so two robots that cross the same cell meet the same luck.
-  bool stallOnEntry(long c, double v, double x, double y, double yaw) {
-    const double u = unitOf(mix(mix(stall_key ^ static_cast<std::uint64_t>(c)) + entries[c]++));
+  /// The robot drove `ds` metres at v, ending at (x, y), heading yaw, in cell c: does a stall
+  /// begin? Drawn by place (docs/simulation.md, "Hazards"). Each visit of a cell (the robot's
+  /// centre entering it) draws a uniform u from (seed, cell, how often the cell was entered
+  /// before); the visit's hazard, the sum of rate / |v| over the metres driven in it, ends in a
+  /// stall when it reaches -ln(1 - u). So a crossing of the whole cell at constant speed stalls
+  /// with 1 - exp(-rate * cell / |v|), a short dither across its edge with a short crossing's
+  /// chance, and two robots that cross the same cell meet the same luck.
+  bool stallExposure(long c, double v, double ds, double x, double y, double yaw) {
+    if (c != visit_cell) {
+      visit_cell = c;
+      const double u = unitOf(mix(mix(stall_key ^ static_cast<std::uint64_t>(c)) + entries[c]++));
+      visit_threshold = -std::log1p(-u);
+      visit_hazard = 0.0;
+    }
+    const double speed = std::fabs(v);
+    if (speed <= 0.0 || ds <= 0.0) return false;
     double tp = 0.0, tr = 0.0;
     terrainTilt(x, y, yaw, tp, tr);
     const double slope = std::max(std::fabs(tp), std::fabs(tr));
     const double hardness =
         rough[c] + o.stall_slope_weight * std::min(1.0, slope / o.big_ramp_slope_rad);
-    const double speed = std::fabs(v);
     const double rate = o.stall_rate_per_s * o.hazard_scale * hardness *
                         std::pow(speed / o.stall_ref_speed_mps, o.stall_speed_exponent);
-    return rate > 0.0 && speed > 0.0 && u < 1.0 - std::exp(-rate * g.resolution_m / speed);
+    if (rate <= 0.0) return false;
+    visit_hazard += rate * ds / speed;
+    if (visit_hazard < visit_threshold) return false;
+    visit_cell = -1;  // once freed, the robot meets the cell's next luck
+    return true;
   }
 
   void endMission(Fate f, double at_s) {
@@ -733,8 +749,8 @@ struct Simulator::Impl {
   }
 
   /// Moves the robot one step under (v, w) and returns the distance it moved along its
-  /// heading (signed; 0 while stalled). Stall onsets are drawn as its centre enters cells; a
-  /// stall stops it in the cell it began in.
+  /// heading (signed; 0 while stalled). Stall onsets are drawn by place (stallExposure); a
+  /// stall stops the robot where it began.
   double move(double v, double w) {
     const double dt = o.dt_s;
     const double ds_cmd = v * dt, dth_cmd = w * dt;
@@ -753,7 +769,6 @@ struct Simulator::Impl {
         std::max(1, static_cast<int>(std::ceil(std::fabs(ds) / (0.5 * g.resolution_m))));
     const double t_end = t_s + dt;
     int cur = overlap(pose.x_m, pose.y_m);
-    long cell = cellIndex(pose.x_m, pose.y_m);
     int done = 0;
     bool stall_began = false;
     double x = pose.x_m, y = pose.y_m;
@@ -771,12 +786,9 @@ struct Simulator::Impl {
       done = k;
       if (holeAt(x, y)) break;
       const long c = cellIndex(x, y);
-      if (c != cell && c >= 0) {
-        cell = c;
-        if (stallOnEntry(c, v, x, y, mid)) {
-          stall_began = true;
-          break;
-        }
+      if (c >= 0 && stallExposure(c, v, std::fabs(ds) / n_sub, x, y, mid)) {
+        stall_began = true;
+        break;
       }
     }
     const double moved = ds * done / n_sub;

@@ -45,6 +45,9 @@ struct ExperimentArgs {
   std::size_t runs = 10;
   std::size_t jobs = 0;  // 0: hardware concurrency
   std::string world, rules_context, rules_free;
+  std::string baseline;             ///< --baseline FILE: a third system's rules
+  std::string worlds = "default";   ///< --worlds default|generated
+  std::size_t pairs_per_world = 1;  ///< --pairs-per-world K
   double duration_s = 900.0;
   double hazard_scale = 1.0;
   std::vector<std::string> sim;    ///< --sim KEY=VALUE
@@ -136,11 +139,17 @@ int runExperiment(const ExperimentArgs& a) {
   experiment::CampaignOptions o;
   o.runs = a.runs;
   o.jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
-  o.world = a.world.empty() ? shippedPath("maps/german_open_2008") : fs::path(a.world);
+  o.generated_worlds = a.worlds == experiment::kGeneratedWorlds;
+  if (o.generated_worlds && !a.world.empty())
+    throw InputError("", 0, "--world and --worlds generated exclude each other");
+  o.pairs_per_world = a.pairs_per_world;
+  if (!o.generated_worlds)
+    o.world = a.world.empty() ? shippedPath("maps/german_open_2008") : fs::path(a.world);
   o.rules_context =
       a.rules_context.empty() ? shippedPath("prolog/rules/context.pl") : fs::path(a.rules_context);
   o.rules_free =
       a.rules_free.empty() ? shippedPath("prolog/rules/context_free.pl") : fs::path(a.rules_free);
+  o.rules_baseline = a.baseline;
   o.duration_s = a.duration_s;
   o.hazard_scale = a.hazard_scale;
   o.sim_overrides = checkedSimOverrides(a.sim);
@@ -324,6 +333,18 @@ void registerExperimentCommand(CLI::App& app, Runner& run) {
                 "rules of the context-based system (default prolog/rules/context.pl)");
   e->add_option("--rules-free", args->rules_free,
                 "rules of the context-free system (default prolog/rules/context_free.pl)");
+  e->add_option("--worlds", args->worlds,
+                "default: every pair on --world; generated: pair i on a world generated from seed "
+                "S0 + (i - 1) / K with the default world's generator settings (OUT/worlds/)")
+      ->check(CLI::IsMember({"default", "generated"}))
+      ->capture_default_str();
+  e->add_option("--pairs-per-world", args->pairs_per_world,
+                "K: seed pairs on each generated world (with --worlds generated)")
+      ->check(positive(true))
+      ->capture_default_str();
+  e->add_option("--baseline", args->baseline,
+                "FILE: a third system's rules (typically the winner of experiment sweep) on the "
+                "same seeds; the report and summary.json's paired compare context with it too");
   e->add_option("--duration", args->duration_s, "simulated seconds per mission")
       ->check(positive(false))
       ->capture_default_str();

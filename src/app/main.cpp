@@ -4,13 +4,43 @@
 #include "commands.hpp"
 
 #include <ctxsar/core/error.hpp>
+#include <ctxsar/core/parent_pid.hpp>
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <clocale>
+#include <csignal>
+#include <cstdlib>
 #include <iostream>
+#include <string>
+
+namespace {
+
+/// A mission started by an experiment (CTXSAR_PARENT_PID set) dies with the experiment: killed
+/// outright, the experiment leaves no child writing into a folder its resume will run again.
+void dieWithTheExperiment() {
+  const char* parent = std::getenv(ctxsar::kParentPidVariable);
+  if (parent == nullptr) return;
+  const long expected = std::strtol(parent, nullptr, 10);
+  unsetenv(ctxsar::kParentPidVariable);
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  // The experiment may have died before the prctl. (A wrapper between the two, such as
+  // `time ctxsar`, is this process's parent instead, and the experiment still lives.)
+  if (expected > 0 && getppid() != expected && kill(static_cast<pid_t>(expected), 0) != 0 &&
+      errno == ESRCH)
+    std::raise(SIGKILL);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::setlocale(LC_ALL, "C");
-  CLI::App app{"ctxsar: a context layer for robots (embedded SWI-Prolog rules set module parameters)", "ctxsar"};
+  dieWithTheExperiment();
+  CLI::App app{
+      "ctxsar: a context layer for robots (embedded SWI-Prolog rules set module parameters)",
+      "ctxsar"};
   app.require_subcommand(1);
   const auto build = ctxsar::app::buildInfo();
   app.set_version_flag("--version", "ctxsar " + build.version + " (commit " + build.commit +

@@ -27,7 +27,7 @@ add_library(ctxsar_experiment_campaign STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/provenance.cpp)
 add_library(ctxsar::experiment_campaign ALIAS ctxsar_experiment_campaign)
 target_link_libraries(ctxsar_experiment_campaign PUBLIC ctxsar::experiment
-  PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG OpenSSL::Crypto)
+  PRIVATE ctxsar::sim PkgConfig::CAIRO PkgConfig::FONTCONFIG OpenSSL::Crypto)
 # The font helper shared with the mission's pictures (src/mission/sans_font.hpp).
 target_include_directories(ctxsar_experiment_campaign PRIVATE ${PROJECT_SOURCE_DIR}/src)
 ctxsar_target_defaults(ctxsar_experiment_campaign)

@@ -7,6 +7,9 @@
 
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/core/number_text.hpp>
+#include <ctxsar/sim/world_generator.hpp>
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -23,11 +26,25 @@ using nlohmann::json;
 
 std::string normal(const fs::path& p) { return p.lexically_normal().string(); }
 
+/// The runs of `system` in d.
+std::vector<RunRecord>& systemRuns(ExperimentData& d, const std::string& system) {
+  if (system == kContext) return d.context;
+  if (system == kContextFree) return d.context_free;
+  return d.baseline;
+}
+
+/// What settings call the world: its folder, or "generated" (`--worlds generated`).
+std::string worldName(const CampaignOptions& o) {
+  return o.generated_worlds ? std::string(kGeneratedWorlds) : normal(o.world);
+}
+
 json settingsJson(const CampaignOptions& o) {
   return {{"model_version", kModelVersion},
-          {"world", normal(o.world)},
+          {"world", worldName(o)},
+          {"pairs_per_world", o.pairs_per_world},
           {"rules_context", normal(o.rules_context)},
           {"rules_free", normal(o.rules_free)},
+          {"rules_baseline", o.rules_baseline.empty() ? std::string() : normal(o.rules_baseline)},
           {"duration_s", o.duration_s},
           {"hazard_scale", o.hazard_scale},
           {"sim_options", o.sim_overrides},
@@ -46,11 +63,15 @@ void checkOrWriteCampaignFile(const CampaignOptions& o) {
   json provenance = json::object();
   if (!fs::exists(file)) {
     std::vector<fs::path> inputs = {o.rules_context, o.rules_free};
-    for (const fs::path& f : worldFiles(o.world)) inputs.push_back(f);
+    if (!o.rules_baseline.empty()) inputs.push_back(o.rules_baseline);
+    if (!o.generated_worlds)  // (each mission hashes its own generated world's files)
+      for (const fs::path& f : worldFiles(o.world)) inputs.push_back(f);
     provenance = {{"provenance", provenanceJson(o.build, inputs)}};
   }
   checkOrWriteSettingsFile(file, settingsJson(o), "an experiment",
                            {{"model_version", 1},
+                            {"pairs_per_world", 1},
+                            {"rules_baseline", ""},
                             {"hazard_scale", 1.0},
                             {"sim_options", json::object()},
                             {"robot_options", json::object()}},
@@ -70,12 +91,17 @@ void CampaignOptions::validate() const {
     throw InputError("", 0,
                      "--hazard-scale must be a positive number (1: the simulator as documented)");
   }
-  if (!fs::is_directory(world)) {
+  if (pairs_per_world < 1) throw InputError("", 0, "--pairs-per-world must be at least 1");
+  if (!generated_worlds && pairs_per_world != 1)
+    throw InputError("", 0, "--pairs-per-world needs --worlds generated");
+  if (!generated_worlds && !fs::is_directory(world)) {
     throw InputError(world.string(), 0, "no such world folder (expected a folder with world.yaml)");
   }
   for (const fs::path& r : {rules_context, rules_free}) {
     if (!fs::is_regular_file(r)) throw InputError(r.string(), 0, "no such rule file");
   }
+  if (!rules_baseline.empty() && !fs::is_regular_file(rules_baseline))
+    throw InputError(rules_baseline.string(), 0, "no such rule file (--baseline)");
   if (out_dir.empty()) throw InputError("", 0, "--out must not be empty");
   if (executable.empty()) throw InputError("", 0, "no ctxsar executable to run the missions");
 }
@@ -95,15 +121,49 @@ std::pair<std::size_t, std::size_t> parseShard(const std::string& text) {
   return {i, n};
 }
 
+std::uint64_t worldSeed(const CampaignOptions& o, std::size_t i) {
+  return o.first_seed + (i - 1) / std::max<std::size_t>(1, o.pairs_per_world);
+}
+
+fs::path generatedWorldDir(const fs::path& out_dir, std::uint64_t world_seed) {
+  return out_dir / "worlds" / ("world-" + std::to_string(world_seed));
+}
+
+void ensureGeneratedWorld(const fs::path& dir, std::uint64_t world_seed) {
+  if (fs::exists(dir / "world.yaml")) return;
+  sim::WorldGeneratorOptions g;  // the default world's settings (maps/german_open_2008: seed 2008)
+  g.seed = world_seed;
+  fs::path tmp = dir;
+  tmp += ".tmp-" + std::to_string(getpid());
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  try {
+    sim::WorldGenerator::write(sim::WorldGenerator(g).generate(), tmp);
+  } catch (const std::exception& e) {
+    throw InputError(dir.string(), 0, std::string("cannot generate the world: ") + e.what());
+  }
+  fs::remove_all(dir, ec);  // a folder without world.yaml: an earlier attempt's remains
+  fs::rename(tmp, dir, ec);
+  if (ec) throw InputError(dir.string(), 0, "cannot write the generated world: " + ec.message());
+}
+
 std::vector<PlannedRun> planRuns(const CampaignOptions& o) {
   std::vector<PlannedRun> plan;
   for (std::size_t i = 1; i <= o.runs; ++i) {
     if (!inShard(i, o.shard_index, o.shard_count)) continue;
     const std::uint64_t seed = o.first_seed + i - 1;
+    std::optional<std::uint64_t> world_seed;
+    fs::path world = o.world;
+    if (o.generated_worlds) {
+      world_seed = worldSeed(o, i);
+      world = generatedWorldDir(o.out_dir, *world_seed);
+    }
     for (const auto& [system, rules] :
-         {std::pair{kContext, &o.rules_context}, std::pair{kContextFree, &o.rules_free}}) {
-      plan.push_back(
-          {system, seed, *rules, o.out_dir / "runs" / system / ("seed-" + std::to_string(seed))});
+         {std::pair{kContext, &o.rules_context}, std::pair{kContextFree, &o.rules_free},
+          std::pair{kBaseline, &o.rules_baseline}}) {
+      if (rules->empty()) continue;  // no baseline
+      plan.push_back({system, seed, world, world_seed, *rules,
+                      o.out_dir / "runs" / system / ("seed-" + std::to_string(seed))});
     }
   }
   return plan;
@@ -120,11 +180,26 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
   checkOrWriteCampaignFile(o);
 
   const std::vector<PlannedRun> plan = planRuns(o);
+  std::set<std::uint64_t> generated;
+  for (const PlannedRun& r : plan) {
+    if (r.world_seed && generated.insert(*r.world_seed).second) {
+      if (stop.load()) break;
+      ensureGeneratedWorld(r.world, *r.world_seed);
+    }
+  }
   std::vector<MissionJob> jobs;
   for (const PlannedRun& r : plan) {
-    std::vector<std::string> args{"run", "--world", o.world.string(), "--rules", r.rules.string(),
-                                  "--duration", exactNumber(o.duration_s), "--hazard-scale",
-                                  exactNumber(o.hazard_scale), "--seed", std::to_string(r.seed)};
+    std::vector<std::string> args{"run",
+                                  "--world",
+                                  r.world.string(),
+                                  "--rules",
+                                  r.rules.string(),
+                                  "--duration",
+                                  exactNumber(o.duration_s),
+                                  "--hazard-scale",
+                                  exactNumber(o.hazard_scale),
+                                  "--seed",
+                                  std::to_string(r.seed)};
     for (const auto& extra : {simArgs(o.sim_overrides), keyValueArgs("--robot", o.robot_overrides)})
       args.insert(args.end(), extra.begin(), extra.end());
     jobs.push_back({r.system, r.seed, r.dir, std::move(args)});
@@ -138,9 +213,11 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
   result.interrupted = batch.interrupted;
   result.wall_s = batch.wall_s;
   ExperimentData& d = result.data;
-  d.settings.world = normal(o.world);
+  d.settings.world = worldName(o);
+  d.settings.pairs_per_world = o.pairs_per_world;
   d.settings.rules_context = normal(o.rules_context);
   d.settings.rules_free = normal(o.rules_free);
+  if (!o.rules_baseline.empty()) d.settings.rules_baseline = normal(o.rules_baseline);
   d.settings.duration_s = o.duration_s;
   d.settings.hazard_scale = o.hazard_scale;
   d.settings.sim_overrides = o.sim_overrides;
@@ -152,9 +229,7 @@ CampaignResult Campaign::run(const std::atomic<bool>& stop,
   for (std::size_t k = 0; k < plan.size(); ++k) {
     seeds.insert(plan[k].seed);
     if (!batch.finished[k]) continue;
-    RunRecord rec = readRunSummary(plan[k].dir / "summary.json");
-    (plan[k].system == std::string(kContext) ? d.context : d.context_free)
-        .push_back(std::move(rec));
+    systemRuns(d, plan[k].system).push_back(readRunSummary(plan[k].dir / "summary.json"));
   }
   d.settings.seeds.assign(seeds.begin(), seeds.end());
   for (const auto& [k, f] : batch.failures) d.failed.push_back(f);
@@ -195,9 +270,17 @@ ExperimentData mergeExperiments(const std::vector<fs::path>& dirs) {
                              x + ", " + dir.string() + " has " + y);
       };
       if (a.world != s.world) mismatch("world", a.world, s.world);
+      if (a.pairs_per_world != s.pairs_per_world) {
+        mismatch("pairs per world", std::to_string(a.pairs_per_world),
+                 std::to_string(s.pairs_per_world));
+      }
       if (a.rules_context != s.rules_context)
         mismatch("context rules", a.rules_context, s.rules_context);
       if (a.rules_free != s.rules_free) mismatch("context-free rules", a.rules_free, s.rules_free);
+      if (a.rules_baseline != s.rules_baseline) {
+        mismatch("baseline rules", a.rules_baseline.empty() ? "none" : a.rules_baseline,
+                 s.rules_baseline.empty() ? "none" : s.rules_baseline);
+      }
       if (a.duration_s != s.duration_s) {
         mismatch("duration", std::to_string(a.duration_s) + " s",
                  std::to_string(s.duration_s) + " s");
@@ -218,7 +301,7 @@ ExperimentData mergeExperiments(const std::vector<fs::path>& dirs) {
     d.interrupted = d.interrupted || (j.contains("interrupted") && j["interrupted"] == true);
     failed.insert(failed.end(), f.begin(), f.end());
     for (const std::uint64_t seed : s.seeds) {
-      for (const char* system : {kContext, kContextFree}) {
+      for (const char* system : {kContext, kContextFree, kBaseline}) {
         const fs::path run = dir / "runs" / system / ("seed-" + std::to_string(seed));
         if (runFinished(run) && !runs.contains({system, seed})) {
           runs.emplace(std::pair{std::string(system), seed}, readRunSummary(run / "summary.json"));
@@ -227,9 +310,7 @@ ExperimentData mergeExperiments(const std::vector<fs::path>& dirs) {
     }
   }
   d.settings.seeds.assign(seeds.begin(), seeds.end());
-  for (auto& [key, rec] : runs) {
-    (key.first == kContext ? d.context : d.context_free).push_back(std::move(rec));
-  }
+  for (auto& [key, rec] : runs) systemRuns(d, key.first).push_back(std::move(rec));
   for (const FailedRun& f : failed) {
     if (!runs.contains({f.system, f.seed})) d.failed.push_back(f);
   }

@@ -435,6 +435,60 @@ void drawTimelines(const ExperimentData& data, const fs::path& png) {
   writePng(s.get(), png);
 }
 
+void drawWorldEffects(const std::vector<WorldRow>& rows, const std::string& sample_label,
+                      const fs::path& png) {
+  Surface s(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, kWidth, kHeight));
+  Context cr(cairo_create(s.get()));
+  cairo_t* c = cr.get();
+  background(c);
+  std::vector<WorldRow> sorted = rows;
+  std::sort(sorted.begin(), sorted.end(),
+            [](const WorldRow& a, const WorldRow& b) { return a.mean_diff < b.mean_diff; });
+  double lo = 0.0, hi = 0.0, sum = 0.0;
+  for (const WorldRow& w : sorted) {
+    lo = std::min(lo, w.mean_diff);
+    hi = std::max(hi, w.mean_diff);
+    sum += w.mean_diff;
+  }
+  Axes a{0.0, static_cast<double>(std::max<std::size_t>(1, sorted.size())) + 1.0, lo, hi};
+  const double pad = std::max(1.0, (hi - lo) * 0.08);
+  a.y0 = lo - pad;
+  a.y1 = hi + pad;
+  frame(c, a, "Effect per world: C − NC, " + sample_label,
+        "world (its seed), in order of the difference", "C − NC (m²)", false);
+  // The zero line and the mean over worlds.
+  cairo_set_source_rgb(c, 0, 0, 0);
+  cairo_set_line_width(c, 1.2);
+  cairo_move_to(c, a.left, a.py(0.0));
+  cairo_line_to(c, a.right, a.py(0.0));
+  cairo_stroke(c);
+  if (!sorted.empty()) {
+    const double m = sum / sorted.size();
+    setRgb(c, kContextRgb, 0.7);
+    const double dash[] = {7, 4};
+    cairo_set_dash(c, dash, 2, 0);
+    cairo_move_to(c, a.left, a.py(m));
+    cairo_line_to(c, a.right, a.py(m));
+    cairo_stroke(c);
+    cairo_set_dash(c, nullptr, 0, 0);
+    text(c, a.right - 6, a.py(m) - 4, "mean over worlds " + tickLabel(std::round(m)) + " m²", 1.0,
+         1.0, 13);
+  }
+  for (std::size_t k = 0; k < sorted.size(); ++k) {
+    const double x = a.px(k + 1.0), y = a.py(sorted[k].mean_diff);
+    setRgb(c, sorted[k].mean_diff >= 0 ? kContextRgb : kFreeRgb);
+    cairo_arc(c, x, y, 5, 0, 2 * std::numbers::pi);
+    cairo_fill(c);
+    if (sorted.size() <= 40) {
+      cairo_set_source_rgb(c, 0.25, 0.25, 0.25);
+      text(c, x, a.bottom + 8, sorted[k].world.substr(sorted[k].world.find('-') + 1), 0.5, 0.0,
+           sorted.size() <= 20 ? 12 : 9);
+    }
+  }
+  if (sorted.empty()) noData(c, (a.left + a.right) / 2, (a.top + a.bottom) / 2);
+  writePng(s.get(), png);
+}
+
 void drawMapsSideBySide(const fs::path& left_png, const std::string& left_caption,
                         const fs::path& right_png, const std::string& right_caption,
                         const fs::path& png) {

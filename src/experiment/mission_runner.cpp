@@ -4,6 +4,7 @@
 #include <ctxsar/experiment/mission_runner.hpp>
 
 #include <ctxsar/core/error.hpp>
+#include <ctxsar/core/parent_pid.hpp>
 
 #include <fcntl.h>
 #include <signal.h>
@@ -84,8 +85,21 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // The environment, and kParentPidVariable: a ctxsar child dies with this process, so that an
+  // experiment killed outright (SIGKILL, a node lost) leaves no mission writing into a folder a
+  // resume will run again (src/app/main.cpp).
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (std::strncmp(*e, kParentPidVariable, std::strlen(kParentPidVariable)) != 0 ||
+        (*e)[std::strlen(kParentPidVariable)] != '=')
+      env_text.emplace_back(*e);
+  }
+  env_text.push_back(std::string(kParentPidVariable) + "=" + std::to_string(getpid()));
+  std::vector<char*> envp;
+  for (const std::string& e : env_text) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
   posix_spawnattr_destroy(&attr);
   if (rc != 0) throw InputError(args[0], 0, std::string("cannot start: ") + std::strerror(rc));

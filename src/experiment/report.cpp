@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace ctxsar::experiment {
@@ -101,61 +102,74 @@ json runJson(const RunRecord& r) {
 /// "0.0123" for p, "< 0.0001" below it.
 std::string pText(double p) { return p < 1e-4 ? std::string("< 0.0001") : fixed(p, 4); }
 
-/// The report's paired section, from pairedJson().
-std::string pairedMarkdown(const json& paired) {
+/// The paired table of one comparison (pairedJson() or its "baseline"), the other system called
+/// `other` ("NC", "B") and described as `other_name`.
+std::string pairedMarkdown(const json& paired, const std::string& other = "NC",
+                           const std::string& other_name = "context-free") {
   std::ostringstream out;
-  out << "## Paired analysis (per seed)\n\n";
   if (!paired.contains("outcomes")) {
     out << paired.value("note", std::string("no paired seeds")) << ".\n\n";
     return out.str();
   }
   out << "Both systems ran the same seeds, so each seed is a pair and the per-seed differences "
-         "C − NC are tested: Student's paired t and Wilcoxon's signed-rank test. The primary "
+         "C − "
+      << other
+      << " are tested: Student's paired t and Wilcoxon's signed-rank test. The primary "
          "outcome, fixed in advance, is **"
       << paired["primary"].get<std::string>()
       << "**; the others are secondary, their p-values Holm-corrected over them. Effects "
-         "with a paired bootstrap 95 % interval (" << kBootstrapSeed << "+k seeds, 10 000 "
+         "with a paired bootstrap 95 % interval ("
+      << kBootstrapSeed
+      << "+k seeds, 10 000 "
          "resamples); r is the correlation of the two systems' values across seeds.\n\n";
-  out << "| outcome | role | pairs | mean C | mean NC | C − NC (95 % CI) | effect (95 % bootstrap CI) "
-         "| paired t p | Wilcoxon p | Holm p | r |\n|---|---|---:|---:|---:|---|---|---:|---:|---:|---:|\n";
+  out << "| outcome | role | pairs | mean C | mean " << other << " | C − " << other
+      << " (95 % CI) | effect (95 % bootstrap CI) "
+         "| paired t p | Wilcoxon p | Holm p | r "
+         "|\n|---|---|---:|---:|---:|---|---|---:|---:|---:|---:|\n";
   for (const json& o : paired["outcomes"]) {
-    out << "| " << o["name"].get<std::string>() << " | " << o["role"].get<std::string>() << " | " << o["pairs"].get<int>()
-        << " | " << fixed(o["mean_c"].get<double>(), 2) << " | " << fixed(o["mean_nc"].get<double>(), 2) << " | ";
+    out << "| " << o["name"].get<std::string>() << " | " << o["role"].get<std::string>() << " | "
+        << o["pairs"].get<int>() << " | " << fixed(o["mean_c"].get<double>(), 2) << " | "
+        << fixed(o["mean_nc"].get<double>(), 2) << " | ";
     if (!o.contains("paired_t")) {
       out << o.value("note", std::string()) << " | | | | | |\n";
       continue;
     }
     const std::string note = o.value("note", std::string());  // a statistic after the t-test failed
     const json& t = o["paired_t"];
-    out << fixed(t["mean_diff"].get<double>(), 2) << " (" << fixed(t["ci_low"].get<double>(), 2) << ", "
-        << fixed(t["ci_high"].get<double>(), 2) << ") | ";
+    out << fixed(t["mean_diff"].get<double>(), 2) << " (" << fixed(t["ci_low"].get<double>(), 2)
+        << ", " << fixed(t["ci_high"].get<double>(), 2) << ") | ";
     if (o.contains("relative_effect")) {
       const json& e = o["relative_effect"];
-      out << fixed(100.0 * e["estimate"].get<double>(), 1) << " % (" << fixed(100.0 * e["low"].get<double>(), 1)
-          << ", " << fixed(100.0 * e["high"].get<double>(), 1) << ") | ";
+      out << fixed(100.0 * e["estimate"].get<double>(), 1) << " % ("
+          << fixed(100.0 * e["low"].get<double>(), 1) << ", "
+          << fixed(100.0 * e["high"].get<double>(), 1) << ") | ";
     } else if (o.contains("difference")) {
       const json& e = o["difference"];
-      out << fixed(e["estimate"].get<double>(), 2) << " (" << fixed(e["low"].get<double>(), 2) << ", "
-          << fixed(e["high"].get<double>(), 2) << ") | ";
+      out << fixed(e["estimate"].get<double>(), 2) << " (" << fixed(e["low"].get<double>(), 2)
+          << ", " << fixed(e["high"].get<double>(), 2) << ") | ";
     } else {
       out << note << " | ";
     }
     out << pText(t["p"].get<double>()) << " | "
-        << (o.contains("wilcoxon") ? pText(o["wilcoxon"]["p"].get<double>()) : std::string("n/a")) << " | "
-        << (o.contains("p_holm") ? pText(o["p_holm"].get<double>()) : std::string("—")) << " | "
-        << (!o.contains("correlation") || o["correlation"].is_null() ? std::string("n/a")
-                                                                     : fixed(o["correlation"].get<double>(), 2))
+        << (o.contains("wilcoxon") ? pText(o["wilcoxon"]["p"].get<double>()) : std::string("n/a"))
+        << " | " << (o.contains("p_holm") ? pText(o["p_holm"].get<double>()) : std::string("—"))
+        << " | "
+        << (!o.contains("correlation") || o["correlation"].is_null()
+                ? std::string("n/a")
+                : fixed(o["correlation"].get<double>(), 2))
         << " |\n";
   }
   out << "\n";
   if (paired.contains("power")) {
     const json& p = paired["power"];
     out << "Power of the paired t-test (α = 0.05) to detect a true difference of "
-        << fixed(100.0 * p["minimal_effect_fraction"].get<double>(), 0) << " % of the context-free mean area ("
-        << fixed(p["minimal_effect"].get<double>(), 0) << " m²) with the measured spread of the differences (sd "
-        << fixed(p["sd_diff"].get<double>(), 0) << " m²): **" << fixed(p["power"].get<double>(), 2) << "** with "
-        << p["pairs"].get<int>() << " pairs; 80 % needs "
-        << (p["pairs_for_80"].is_null() ? std::string("more than 100 000") : std::to_string(p["pairs_for_80"].get<int>()))
+        << fixed(100.0 * p["minimal_effect_fraction"].get<double>(), 0) << " % of the "
+        << other_name << " mean area (" << fixed(p["minimal_effect"].get<double>(), 0)
+        << " m²) with the measured spread of the differences (sd "
+        << fixed(p["sd_diff"].get<double>(), 0) << " m²): **" << fixed(p["power"].get<double>(), 2)
+        << "** with " << p["pairs"].get<int>() << " pairs; 80 % needs "
+        << (p["pairs_for_80"].is_null() ? std::string("more than 100 000")
+                                        : std::to_string(p["pairs_for_80"].get<int>()))
         << " pairs.\n\n";
   } else if (paired.contains("power_note")) {
     out << paired["power_note"].get<std::string>() << ".\n\n";
@@ -191,6 +205,78 @@ std::string provenanceMarkdown(const json& p) {
 }
 
 std::string checkpointLabel(int t) { return std::to_string(t / 60) + " min"; }
+
+/// The report's section on the worlds (`--worlds generated`), from worldsJson().
+std::string worldsMarkdown(const json& w, const ExperimentSettings& s) {
+  std::ostringstream out;
+  out << "## Worlds\n\n";
+  out << w["worlds"].get<std::size_t>()
+      << " worlds, each generated with the default world's "
+         "generator settings from its own seed (`OUT/worlds/world-<seed>/`), "
+      << s.pairs_per_world << " seed pair" << (s.pairs_per_world == 1 ? "" : "s")
+      << " on each; both systems of a pair ran on the same world. The primary outcome per world "
+         "(`fig_worlds.png` shows the differences):\n\n";
+  out << "| world | pairs | mean C | mean NC | C − NC | (C − NC) / NC "
+         "|\n|---|---:|---:|---:|---:|---:|\n";
+  for (const json& r : w["rows"]) {
+    out << "| " << r["world"].get<std::string>() << " | " << r["pairs"].get<std::size_t>() << " | "
+        << fixed(r["mean_c"].get<double>(), 0) << " | " << fixed(r["mean_nc"].get<double>(), 0)
+        << " | " << fixed(r["mean_diff"].get<double>(), 0) << " | "
+        << (r["relative_effect"].is_null()
+                ? std::string("n/a")
+                : fixed(100.0 * r["relative_effect"].get<double>(), 1) + " %")
+        << " |\n";
+  }
+  out << "\n";
+  const auto num = [](const json& v, double scale, int decimals, const char* unit) {
+    return v.is_null() ? std::string("n/a") : fixed(scale * v.get<double>(), decimals) + unit;
+  };
+  out << "Over the worlds the relative effect has mean "
+      << num(w["mean_relative_effect"], 100, 1, " %") << " and standard deviation "
+      << num(w["sd_relative_effect"], 100, 1, " %")
+      << "; the worlds' mean differences vary with sd "
+      << num(w["sd_diff_between_worlds"], 1, 0, " m²");
+  if (!w["sd_diff_within_worlds"].is_null()) {
+    out << ", the per-seed differences within a world with sd "
+        << num(w["sd_diff_within_worlds"], 1, 0, " m²")
+        << " (a between-world sd well above it says the world matters beyond the seed)";
+  }
+  out << ".\n\n";
+  return out.str();
+}
+
+/// The report's section on the third system (`--baseline FILE`): the three systems' means side by
+/// side, then context against the baseline, paired.
+std::string baselineMarkdown(const ExperimentData& data, const json& paired) {
+  std::ostringstream out;
+  out << "## Against the strongest fixed baseline\n\n";
+  out << "A third system, B, ran the fixed rules `" << data.settings.rules_baseline
+      << "` on the same seeds: typically the winner of `ctxsar experiment sweep`, a robot tuned "
+         "without a context layer. Means over the finished runs:\n\n";
+  out << "| | context-based (C) | context-free (NC) | baseline (B) |\n|---|---:|---:|---:|\n";
+  const std::vector<int> checkpoints = commonCheckpoints(data);
+  const auto row = [&](const std::string& label, auto&& f, int decimals) {
+    out << "| " << label;
+    for (const auto* runs : {&data.context, &data.context_free, &data.baseline})
+      out << " | " << (runs->empty() ? std::string("–") : fixed(mean(values(*runs, f)), decimals));
+    out << " |\n";
+  };
+  for (int t : checkpoints)
+    row(
+        "area at " + checkpointLabel(t) + " (m²)",
+        [t](const RunRecord& r) { return r.explored_m2.at(t); }, 0);
+  row(
+      "time to live (s)", [](const RunRecord& r) { return r.time_to_live_s; }, 0);
+  row(
+      "victims photographed", [](const RunRecord& r) { return double(r.victims_photographed); }, 2);
+  row(
+      "alive at the end (share)", [](const RunRecord& r) { return r.fate == "alive" ? 1.0 : 0.0; },
+      2);
+  out << "\n### Context-based against the baseline, paired\n\n";
+  out << pairedMarkdown(paired.contains("baseline") ? paired["baseline"] : json::object(), "B",
+                        "baseline's");
+  return out.str();
+}
 
 std::string csvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -389,7 +475,7 @@ std::vector<int> commonCheckpoints(const ExperimentData& data) {
   std::vector<int> out;
   for (int t : kCheckpointsS) {
     bool all = !data.context.empty() || !data.context_free.empty();
-    for (const auto* runs : {&data.context, &data.context_free}) {
+    for (const auto* runs : {&data.context, &data.context_free, &data.baseline}) {
       for (const RunRecord& r : *runs) all = all && r.explored_m2.contains(t);
     }
     if (all) out.push_back(t);
@@ -411,7 +497,8 @@ std::string runsCsv(const ExperimentData& data) {
   out << "system,seed,explored_300,explored_600,explored_900,victims_photographed,"
          "victims_reported,time_to_live_s,stalled,fate,distance_m,wall_s\n";
   for (const auto& [system, runs] :
-       {std::pair{kContext, &data.context}, std::pair{kContextFree, &data.context_free}}) {
+       {std::pair{kContext, &data.context}, std::pair{kContextFree, &data.context_free},
+        std::pair{kBaseline, &data.baseline}}) {
     for (const RunRecord& r : *runs) {
       out << system << "," << r.seed;
       for (int t : kCheckpointsS) {
@@ -439,16 +526,20 @@ json pairedOutcome(const std::vector<double>& c, const std::vector<double>& nc, 
   o["mean_nc"] = mean(nc);
   try {
     const PairedTTest t = pairedTTest(c, nc);
-    o["paired_t"] = {{"mean_diff", t.mean_diff}, {"ci_low", t.ci_low}, {"ci_high", t.ci_high},
-                     {"t", std::isfinite(t.t) ? json(t.t) : json(nullptr)}, {"df", t.df}, {"p", t.p}};
+    o["paired_t"] = {{"mean_diff", t.mean_diff},
+                     {"ci_low", t.ci_low},
+                     {"ci_high", t.ci_high},
+                     {"t", std::isfinite(t.t) ? json(t.t) : json(nullptr)},
+                     {"df", t.df},
+                     {"p", t.p}};
     o["sd_diff"] = t.sd_diff;
     const WilcoxonResult w = wilcoxonSignedRank(c, nc);
     o["wilcoxon"] = {{"n", w.n}, {"w_plus", w.w_plus}, {"z", w.z}, {"p", w.p}};
     const double r = pearson(c, nc);
     o["correlation"] = std::isfinite(r) ? json(r) : json(nullptr);
     const auto interval = [](const BootstrapInterval& b) {
-      return json{{"estimate", b.estimate}, {"low", b.low},           {"high", b.high},
-                  {"level", b.level},       {"resamples", b.resamples}, {"seed", b.seed}};
+      return json{{"estimate", b.estimate},   {"low", b.low},  {"high", b.high}, {"level", b.level},
+                  {"resamples", b.resamples}, {"seed", b.seed}};
     };
     if (relative) {
       o["relative_effect"] = interval(bootstrapRelativeEffect(c, nc, seed));
@@ -463,14 +554,20 @@ json pairedOutcome(const std::vector<double>& c, const std::vector<double>& nc, 
 
 }  // namespace
 
-json pairedJson(const ExperimentData& data) {
+namespace {
+
+/// The paired analysis of context against `other` (pairedJson's shape).
+json pairedAgainst(const ExperimentData& data, const std::vector<RunRecord>& other,
+                   const char* other_name) {
   std::map<std::uint64_t, const RunRecord*> nc_by_seed;
-  for (const RunRecord& r : data.context_free) nc_by_seed[r.seed] = &r;
+  for (const RunRecord& r : other) nc_by_seed[r.seed] = &r;
   std::vector<std::pair<const RunRecord*, const RunRecord*>> pairs;
   for (const RunRecord& r : data.context) {
-    if (const auto it = nc_by_seed.find(r.seed); it != nc_by_seed.end()) pairs.emplace_back(&r, it->second);
+    if (const auto it = nc_by_seed.find(r.seed); it != nc_by_seed.end())
+      pairs.emplace_back(&r, it->second);
   }
   json j;
+  j["against"] = other_name;
   j["pairs"] = pairs.size();
   if (pairs.size() < 2) {
     j["note"] = "fewer than 2 seeds finished in both systems";
@@ -490,7 +587,8 @@ json pairedJson(const ExperimentData& data) {
   };
   std::vector<Outcome> outcomes;
   if (checkpoints.empty()) {
-    outcomes.push_back({"explored_final_m2", sample([](const RunRecord& r) { return r.explored_final_m2; }), true});
+    outcomes.push_back({"explored_final_m2",
+                        sample([](const RunRecord& r) { return r.explored_final_m2; }), true});
   } else {
     for (auto it = checkpoints.rbegin(); it != checkpoints.rend(); ++it) {
       const int t = *it;
@@ -498,9 +596,11 @@ json pairedJson(const ExperimentData& data) {
                           sample([t](const RunRecord& r) { return r.explored_m2.at(t); }), true});
     }
   }
-  outcomes.push_back({"time_to_live_s", sample([](const RunRecord& r) { return r.time_to_live_s; }), true});
+  outcomes.push_back(
+      {"time_to_live_s", sample([](const RunRecord& r) { return r.time_to_live_s; }), true});
   outcomes.push_back({"victims_photographed",
-                      sample([](const RunRecord& r) { return double(r.victims_photographed); }), false});
+                      sample([](const RunRecord& r) { return double(r.victims_photographed); }),
+                      false});
   json list = json::array();  // in report order, the primary first
   std::vector<double> secondary_p;
   std::vector<std::size_t> secondary;
@@ -524,8 +624,11 @@ json pairedJson(const ExperimentData& data) {
     const double effect = kMinimalAreaEffect * primary["mean_nc"].get<double>();
     try {
       const PowerResult p = pairedPower(effect, primary["sd_diff"].get<double>(), pairs.size());
-      j["power"] = {{"minimal_effect_fraction", kMinimalAreaEffect}, {"minimal_effect", effect},
-                    {"sd_diff", p.sd_diff}, {"pairs", p.n}, {"power", p.power},
+      j["power"] = {{"minimal_effect_fraction", kMinimalAreaEffect},
+                    {"minimal_effect", effect},
+                    {"sd_diff", p.sd_diff},
+                    {"pairs", p.n},
+                    {"power", p.power},
                     {"pairs_for_80", p.pairs_for_80 > 0 ? json(p.pairs_for_80) : json(nullptr)}};
     } catch (const std::exception& e) {  // Boost.Math's noncentral t at an extreme spread
       j["power_note"] = std::string("power not computed: ") + e.what();
@@ -534,10 +637,105 @@ json pairedJson(const ExperimentData& data) {
   return j;
 }
 
+}  // namespace
+
+json pairedJson(const ExperimentData& data) {
+  json j = pairedAgainst(data, data.context_free, kContextFree);
+  if (!data.baseline.empty() || !data.settings.rules_baseline.empty())
+    j["baseline"] = pairedAgainst(data, data.baseline, kBaseline);
+  return j;
+}
+
+std::vector<WorldRow> worldRows(const ExperimentData& data) {
+  const std::vector<int> checkpoints = commonCheckpoints(data);
+  const auto primary = [&](const RunRecord& r) {
+    return checkpoints.empty() ? r.explored_final_m2 : r.explored_m2.at(checkpoints.back());
+  };
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<std::pair<double, double>>> by_world;
+  std::set<std::string> worlds;
+  for (const auto* runs : {&data.context, &data.context_free})
+    for (const RunRecord& r : *runs) worlds.insert(r.world);
+  if (worlds.size() < 2 && data.settings.world != kGeneratedWorlds) return {};
+  for (const RunRecord& c : data.context) {
+    const RunRecord* f = bySeed(data.context_free, c.seed);
+    if (f == nullptr || f->world != c.world) continue;
+    const std::string name = fs::path(c.world).filename().string();
+    if (!by_world.contains(name)) order.push_back(name);
+    by_world[name].emplace_back(primary(c), primary(*f));
+  }
+  std::vector<WorldRow> rows;
+  for (const std::string& name : order) {
+    const auto& v = by_world[name];
+    WorldRow w;
+    w.world = name;
+    w.pairs = v.size();
+    for (const auto& [c, f] : v) {
+      w.mean_c += c / v.size();
+      w.mean_nc += f / v.size();
+    }
+    w.mean_diff = w.mean_c - w.mean_nc;
+    w.relative_effect = w.mean_nc != 0.0 ? w.mean_diff / w.mean_nc : std::nan("");
+    rows.push_back(w);
+  }
+  return rows;
+}
+
+json worldsJson(const ExperimentData& data) {
+  const std::vector<WorldRow> rows = worldRows(data);
+  json j;
+  json list = json::array();
+  std::vector<double> effects, diffs;
+  for (const WorldRow& w : rows) {
+    list.push_back({{"world", w.world},
+                    {"pairs", w.pairs},
+                    {"mean_c", w.mean_c},
+                    {"mean_nc", w.mean_nc},
+                    {"mean_diff", w.mean_diff},
+                    {"relative_effect",
+                     std::isfinite(w.relative_effect) ? json(w.relative_effect) : json(nullptr)}});
+    if (std::isfinite(w.relative_effect)) effects.push_back(w.relative_effect);
+    diffs.push_back(w.mean_diff);
+  }
+  const auto sd = [](const std::vector<double>& v) {
+    if (v.size() < 2) return json(nullptr);
+    const double m = mean(v);
+    double ss = 0.0;
+    for (double x : v) ss += (x - m) * (x - m);
+    return json(std::sqrt(ss / (v.size() - 1)));
+  };
+  j["rows"] = list;
+  j["worlds"] = rows.size();
+  j["mean_relative_effect"] = effects.empty() ? json(nullptr) : json(mean(effects));
+  j["sd_relative_effect"] = sd(effects);
+  j["sd_diff_between_worlds"] = sd(diffs);
+  // Within worlds: the per-seed differences around their world's mean difference, pooled.
+  const std::vector<int> checkpoints = commonCheckpoints(data);
+  const auto primary = [&](const RunRecord& r) {
+    return checkpoints.empty() ? r.explored_final_m2 : r.explored_m2.at(checkpoints.back());
+  };
+  std::map<std::string, double> world_mean;
+  for (const WorldRow& w : rows) world_mean[w.world] = w.mean_diff;
+  double ss = 0.0;
+  std::size_t n = 0;
+  for (const RunRecord& c : data.context) {
+    const RunRecord* f = bySeed(data.context_free, c.seed);
+    if (f == nullptr || f->world != c.world) continue;
+    const auto it = world_mean.find(fs::path(c.world).filename().string());
+    if (it == world_mean.end()) continue;
+    const double d = primary(c) - primary(*f) - it->second;
+    ss += d * d;
+    ++n;
+  }
+  const std::size_t dof = n - std::min(n, rows.size());
+  j["sd_diff_within_worlds"] = dof > 0 ? json(std::sqrt(ss / dof)) : json(nullptr);
+  return j;
+}
+
 json provenanceSummary(const ExperimentData& data) {
   json commits = json::object(), builds = json::object(), files = json::object();
   int without = 0;
-  for (const auto* runs : {&data.context, &data.context_free}) {
+  for (const auto* runs : {&data.context, &data.context_free, &data.baseline}) {
     for (const RunRecord& r : *runs) {
       if (r.commit.empty()) {
         ++without;
@@ -569,6 +767,11 @@ json summaryJson(const ExperimentData& data, const LillieforsOptions& options) {
     for (const RunRecord& r : *runs) arr.push_back(runJson(r));
     j["systems"][system]["runs"] = arr;
   }
+  if (!data.settings.rules_baseline.empty()) {
+    json arr = json::array();
+    for (const RunRecord& r : data.baseline) arr.push_back(runJson(r));
+    j["systems"][kBaseline]["runs"] = arr;
+  }
   const std::vector<int> checkpoints = commonCheckpoints(data);
   const auto [label, a] = headlineSample(data.context, checkpoints);
   const auto b = headlineSample(data.context_free, checkpoints).second;
@@ -596,13 +799,19 @@ json summaryJson(const ExperimentData& data, const LillieforsOptions& options) {
         statsOrNote(values(data.context, ttl), values(data.context_free, ttl), options, &n);
   }
   const ExperimentSettings& s = data.settings;
-  j["settings"] = {{"world", s.world},           {"rules_context", s.rules_context},
-                   {"rules_free", s.rules_free}, {"duration_s", s.duration_s},
+  j["settings"] = {{"world", s.world},
+                   {"pairs_per_world", s.pairs_per_world},
+                   {"rules_context", s.rules_context},
+                   {"rules_free", s.rules_free},
+                   {"rules_baseline", s.rules_baseline},
+                   {"duration_s", s.duration_s},
                    {"hazard_scale", s.hazard_scale},
                    {"sim_options", s.sim_overrides},
                    {"robot_options", s.robot_overrides},
-                   {"seeds", s.seeds},           {"runs", s.seeds.size()},
-                   {"shard", s.shard},           {"checkpoints_s", checkpoints}};
+                   {"seeds", s.seeds},
+                   {"runs", s.seeds.size()},
+                   {"shard", s.shard},
+                   {"checkpoints_s", checkpoints}};
   json failed = json::array();
   for (const FailedRun& f : data.failed) {
     failed.push_back({{"system", f.system},
@@ -614,6 +823,8 @@ json summaryJson(const ExperimentData& data, const LillieforsOptions& options) {
   j["failed"] = failed;
   j["interrupted"] = data.interrupted;
   j["paired"] = pairedJson(data);
+  if (const json worlds = worldsJson(data); worlds["worlds"].get<std::size_t>() > 0)
+    j["worlds"] = worlds;
   j["provenance"] = provenanceSummary(data);
   return j;
 }
@@ -625,7 +836,8 @@ std::map<std::string, double> keyValues(const json& settings, const char* key,
   std::map<std::string, double> out;
   if (!settings.contains(key)) return out;
   const json& o = settings[key];
-  if (!o.is_object()) throw InputError(where, 0, std::string("settings.") + key + ": expected an object");
+  if (!o.is_object())
+    throw InputError(where, 0, std::string("settings.") + key + ": expected an object");
   for (const auto& [k, v] : o.items()) {
     if (!v.is_number())
       throw InputError(where, 0, std::string("settings.") + key + "." + k + ": expected a number");
@@ -641,8 +853,13 @@ std::pair<ExperimentSettings, std::vector<FailedRun>> settingsFromSummary(
     const json& st = need(summary, "settings", where);
     ExperimentSettings s;
     s.world = need(st, "world", where).get<std::string>();
+    if (st.contains("pairs_per_world"))
+      s.pairs_per_world = need(st, "pairs_per_world", where).get<std::size_t>();
     s.rules_context = need(st, "rules_context", where).get<std::string>();
     s.rules_free = need(st, "rules_free", where).get<std::string>();
+    // Older summaries have no baseline.
+    if (st.contains("rules_baseline"))
+      s.rules_baseline = need(st, "rules_baseline", where).get<std::string>();
     s.duration_s = needNumber(st, "duration_s", where);
     // Older summaries have no hazard scale: their missions ran at 1.
     if (st.contains("hazard_scale")) s.hazard_scale = needNumber(st, "hazard_scale", where);
@@ -710,6 +927,7 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
   out << "| world | `" << s.world << "` |\n";
   out << "| context rules | `" << s.rules_context << "` |\n";
   out << "| context-free rules | `" << s.rules_free << "` |\n";
+  if (!s.rules_baseline.empty()) out << "| baseline rules | `" << s.rules_baseline << "` |\n";
   out << "| mission duration | " << fixed(s.duration_s, 0) << " s |\n";
   if (s.hazard_scale != 1.0) {
     out << "| hazard scale | " << s.hazard_scale
@@ -728,7 +946,9 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
   out << " |\n";
   if (!s.shard.empty()) out << "| shard | " << s.shard << " |\n";
   out << "| finished runs | context " << data.context.size() << ", context-free "
-      << data.context_free.size() << " |\n";
+      << data.context_free.size();
+  if (!s.rules_baseline.empty()) out << ", baseline " << data.baseline.size();
+  out << " |\n";
   out << "| failed runs | " << data.failed.size() << " |\n\n";
   if (data.interrupted) {
     out << "> **Interrupted**: the experiment was stopped before every run finished. This report "
@@ -840,7 +1060,10 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
          "U = 0.6725), NC1 (p = 0.2384, G = 1.8126, U = 0.5944); Welch after removing them "
          "P = 0.007.\n\n";
 
-  out << pairedMarkdown(summary.contains("paired") ? summary["paired"] : pairedJson(data));
+  const json paired = summary.contains("paired") ? summary["paired"] : pairedJson(data);
+  out << "## Paired analysis (per seed)\n\n" << pairedMarkdown(paired);
+  if (!s.rules_baseline.empty()) out << baselineMarkdown(data, paired);
+  if (summary.contains("worlds")) out << worldsMarkdown(summary["worlds"], data.settings);
 
   out << "## Failed runs\n\n";
   if (data.failed.empty()) {
@@ -860,7 +1083,7 @@ std::string reportMarkdown(const ExperimentData& data, const json& summary,
     out << "\n";
   }
   out << provenanceMarkdown(summary.contains("provenance") ? summary["provenance"]
-                                                          : provenanceSummary(data));
+                                                           : provenanceSummary(data));
   if (!figures.empty()) {
     out << "## Figures\n\n";
     for (const std::string& f : figures) out << "![" << f << "](" << f << ")\n\n";
@@ -899,6 +1122,10 @@ std::vector<fs::path> writeOutputs(const ExperimentData& data, const fs::path& o
   figures.push_back(out_dir / "fig_normal_fits.png");
   drawTimelines(data, out_dir / "fig_explored_over_time.png");
   figures.push_back(out_dir / "fig_explored_over_time.png");
+  if (summary.contains("worlds")) {
+    drawWorldEffects(worldRows(data), sample_label, out_dir / "fig_worlds.png");
+    figures.push_back(out_dir / "fig_worlds.png");
+  }
   if (!data.context.empty() && !data.context_free.empty()) {
     // The first seed both systems finished.
     for (const RunRecord& c : data.context) {

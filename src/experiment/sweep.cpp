@@ -314,7 +314,8 @@ std::string sweepMarkdown(const SweepResult& r, const SweepOptions& o) {
         << " seeds per setting the ranking is noisy: the best of " << r.rows.size()
         << " means is biased upwards (selection). Compare it with the context rules on **other "
            "seeds** than the sweep's, so that the comparison does not reuse the luck that "
-           "selected it:\n\n```\nctxsar experiment --rules-free "
+           "selected it, and beside the paper's context-free system (all three on the same "
+           "seeds):\n\n```\nctxsar experiment --baseline "
         << (o.out_dir / "best.pl").string() << " --world " << o.world.string() << " --duration "
         << exactNumber(o.duration_s);
     if (o.hazard_scale != 1.0) out << " --hazard-scale " << exactNumber(o.hazard_scale);
@@ -322,7 +323,7 @@ std::string sweepMarkdown(const SweepResult& r, const SweepOptions& o) {
       out << " --sim " << key << "=" << shortestNumber(v);
     for (const auto& [key, v] : o.robot_overrides)
       out << " --robot " << key << "=" << shortestNumber(v);
-    out << " --seed " << final_seed << " --runs 10 --out " << (o.out_dir / "final").string()
+    out << " --seed " << final_seed << " --runs 30 --out " << (o.out_dir / "final").string()
         << "\n```\n\n";
   }
   if (!r.failed.empty()) {
@@ -352,9 +353,9 @@ std::vector<fs::path> Sweep::writeRuleFiles() const {
   fs::create_directories(o.out_dir / "rules", ec);
   if (ec) throw InputError(o.out_dir.string(), 0, "cannot create the folder: " + ec.message());
   // A sweep folder of an older ctxsar has no simulator constants: its missions had none.
-  checkOrWriteSettingsFile(o.out_dir / "sweep.json", settingsJson(o), "a sweep",
-                           {{"model_version", 1}, {"sim_options", json::object()},
-                            {"robot_options", json::object()}});
+  checkOrWriteSettingsFile(
+      o.out_dir / "sweep.json", settingsJson(o), "a sweep",
+      {{"model_version", 1}, {"sim_options", json::object()}, {"robot_options", json::object()}});
   std::vector<fs::path> files;
   for (const SweepSetting& s : settings_) {
     const fs::path f = o.out_dir / "rules" / (s.id + ".pl");
@@ -376,11 +377,19 @@ SweepResult Sweep::run(const std::atomic<bool>& stop,
   for (std::size_t i = 0; i < o.runs; ++i) {
     const std::uint64_t seed = o.first_seed + i;
     for (std::size_t k = 0; k < settings_.size(); ++k) {
-      std::vector<std::string> args{"run", "--world", o.world.string(), "--rules",
-                                    rules[k].string(), "--duration", exactNumber(o.duration_s),
-                                    "--hazard-scale", exactNumber(o.hazard_scale), "--seed",
+      std::vector<std::string> args{"run",
+                                    "--world",
+                                    o.world.string(),
+                                    "--rules",
+                                    rules[k].string(),
+                                    "--duration",
+                                    exactNumber(o.duration_s),
+                                    "--hazard-scale",
+                                    exactNumber(o.hazard_scale),
+                                    "--seed",
                                     std::to_string(seed)};
-      for (const auto& extra : {simArgs(o.sim_overrides), keyValueArgs("--robot", o.robot_overrides)})
+      for (const auto& extra :
+           {simArgs(o.sim_overrides), keyValueArgs("--robot", o.robot_overrides)})
         args.insert(args.end(), extra.begin(), extra.end());
       jobs.push_back({settings_[k].id, seed,
                       o.out_dir / "runs" / settings_[k].id / ("seed-" + std::to_string(seed)),

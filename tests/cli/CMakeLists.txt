@@ -79,6 +79,10 @@ add_test(NAME cli_experiment_campaign
   COMMAND ${CMAKE_COMMAND} -DCTXSAR=$<TARGET_FILE:ctxsar> -DWORKDIR=${PROJECT_SOURCE_DIR}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/experiment_campaign -P ${CMAKE_CURRENT_SOURCE_DIR}/experiment_campaign.cmake)
 set_tests_properties(cli_experiment_campaign PROPERTIES TIMEOUT 300)
+add_test(NAME cli_experiment_worlds
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiment_worlds.sh $<TARGET_FILE:ctxsar> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/experiment_worlds)
+set_tests_properties(cli_experiment_worlds PROPERTIES TIMEOUT 300)
 
 # ctxsar replay: a recorded 30 s mission (tests/data/replay/) replayed with its own rules, with
 # edited rules, truncated and malformed; and a fresh mission recorded and replayed.

@@ -28,6 +28,12 @@ void drawNormalFits(const std::vector<double>& context, const std::vector<double
 /// live.
 void drawTimelines(const ExperimentData& data, const std::filesystem::path& png);
 
+/// One dot per world at its mean per-seed difference C - NC of the primary outcome, worlds in
+/// order of that difference, with the zero line and the mean over worlds: how the effect varies
+/// between worlds.
+void drawWorldEffects(const std::vector<WorldRow>& rows, const std::string& sample_label,
+                      const std::filesystem::path& png);
+
 /// The two PNG maps side by side, scaled to the same height, with a caption over each.
 /// @throws ctxsar::InputError when a map cannot be read as PNG or the output cannot be written.
 void drawMapsSideBySide(const std::filesystem::path& left_png, const std::string& left_caption,

@@ -22,10 +22,16 @@
 
 namespace ctxsar::experiment {
 
-/// The two systems of the experiment, in report order, as named in summary.json and in
-/// OUT/runs/<system>/.
+/// The systems of the experiment, in report order, as named in summary.json and in
+/// OUT/runs/<system>/: the context-based and the context-free one, and, with `ctxsar experiment
+/// --baseline FILE`, a third: a fixed rule file (typically the winner of `experiment sweep`).
 inline constexpr const char* kContext = "context";
 inline constexpr const char* kContextFree = "context_free";
+inline constexpr const char* kBaseline = "baseline";
+
+/// ExperimentSettings::world of `ctxsar experiment --worlds generated`: every seed pair (or every
+/// `--pairs-per-world` of them) on a world of its own; each RunRecord::world names its folder.
+inline constexpr const char* kGeneratedWorlds = "generated";
 
 /// The version of what a mission measures: bumped when a change of the simulator's or the robot's
 /// models changes the missions of every seed (2: the photo model and the navigator's stall
@@ -81,13 +87,16 @@ struct FailedRun {
 /// What the experiment was asked to do (recorded in summary.json "settings"; shards must agree
 /// on world, rules, duration and hazard scale to be merged).
 struct ExperimentSettings {
-  std::string world;
+  std::string world;                ///< the world folder, or kGeneratedWorlds
+  std::size_t pairs_per_world = 1;  ///< with kGeneratedWorlds: seed pairs on each world
   std::string rules_context;
   std::string rules_free;
+  std::string rules_baseline;  ///< the third system's rules, "" when there is none
   double duration_s = 900.0;
-  double hazard_scale = 1.0;         ///< `ctxsar run --hazard-scale` of every mission
+  double hazard_scale = 1.0;                    ///< `ctxsar run --hazard-scale` of every mission
   std::map<std::string, double> sim_overrides;  ///< `ctxsar run --sim KEY=VALUE` of every mission
-  std::map<std::string, double> robot_overrides;  ///< `ctxsar run --robot KEY=VALUE` of every mission
+  std::map<std::string, double>
+      robot_overrides;               ///< `ctxsar run --robot KEY=VALUE` of every mission
   std::vector<std::uint64_t> seeds;  ///< the seeds this output covers, ascending
   std::string shard;                 ///< "I/N", or "" for a whole experiment or a merge
 };
@@ -97,6 +106,7 @@ struct ExperimentData {
   ExperimentSettings settings;
   std::vector<RunRecord> context;       ///< finished runs of the context-based system, by seed
   std::vector<RunRecord> context_free;  ///< finished runs of the context-free system, by seed
+  std::vector<RunRecord> baseline;      ///< finished runs of the baseline (empty without one)
   std::vector<FailedRun> failed;
   bool interrupted = false;  ///< the experiment was stopped before every run was done
 };
@@ -106,7 +116,7 @@ struct ExperimentData {
 ///         key or has one of the wrong type.
 RunRecord readRunSummary(const std::filesystem::path& summary_json);
 
-/// The checkpoints (s) present in every run of both systems, ascending (300, 600, 900 for a full
+/// The checkpoints (s) present in every run of every system, ascending (300, 600, 900 for a full
 /// experiment; fewer when the duration is shorter).
 std::vector<int> commonCheckpoints(const ExperimentData& data);
 
@@ -115,7 +125,8 @@ std::vector<int> commonCheckpoints(const ExperimentData& data);
 std::pair<std::string, std::vector<double>> headlineSample(const std::vector<RunRecord>& runs,
                                                            const std::vector<int>& checkpoints);
 
-/// runs.csv: a header and one row per run (context runs first, then context-free, by seed):
+/// runs.csv: a header and one row per run (context runs first, then context-free, then the
+/// baseline's, by seed):
 /// system, seed, explored_300, explored_600, explored_900 (empty when absent),
 /// victims_photographed, victims_reported, time_to_live_s, stalled, fate, distance_m, wall_s.
 std::string runsCsv(const ExperimentData& data);
@@ -142,8 +153,31 @@ inline constexpr double kMinimalAreaEffect = 0.10;
 /// interval (seed kBootstrapSeed + its position), "p_holm" (secondary outcomes: Holm over them),
 /// "note" (what could not be computed)}. Also "primary", "power" (for kMinimalAreaEffect of the
 /// context-free mean, from the measured spread; "power_note" when it cannot be computed) and
-/// "note" when fewer than 2 seeds are paired.
+/// "note" when fewer than 2 seeds are paired. "against" names the system compared with context
+/// ("context_free"). With a baseline, "baseline" holds the same analysis of context against the
+/// baseline ("against": "baseline"; its "mean_nc" is then the baseline's mean).
 nlohmann::json pairedJson(const ExperimentData& data);
+
+/// One world of an experiment on several worlds (`--worlds generated`): the primary outcome (the
+/// headline sample's area) of the seeds both systems finished on it.
+struct WorldRow {
+  std::string world;  ///< the world folder's name (world-<seed>)
+  std::size_t pairs = 0;
+  double mean_c = 0.0, mean_nc = 0.0;
+  double mean_diff = 0.0;        ///< mean of the per-seed C - NC
+  double relative_effect = 0.0;  ///< (mean C - mean NC) / mean NC; NaN when mean NC is 0
+};
+
+/// The worlds of the paired seeds, in the order of their first seed; empty when every run has
+/// one world.
+std::vector<WorldRow> worldRows(const ExperimentData& data);
+
+/// summary.json's "worlds" (with several worlds): {"rows": [{"world", "pairs", "mean_c",
+/// "mean_nc", "mean_diff", "relative_effect"}...], "worlds", "mean_relative_effect",
+/// "sd_relative_effect" (between worlds), "sd_diff_between_worlds" (of the worlds' mean
+/// differences), "sd_diff_within_worlds" (pooled sd of the per-seed differences around their
+/// world's mean; null with one pair per world)}.
+nlohmann::json worldsJson(const ExperimentData& data);
 
 /// summary.json's "provenance": {"commits": {commit: missions}, "builds": {build: missions},
 /// "files": {path: sha256, or "differs between missions"}, "missions_without_provenance": n}.

@@ -63,7 +63,7 @@ struct SweepOptions {
   std::filesystem::path world;
   double duration_s = 900.0;
   double hazard_scale = 1.0;
-  std::map<std::string, double> sim_overrides;  ///< as CampaignOptions::sim_overrides
+  std::map<std::string, double> sim_overrides;    ///< as CampaignOptions::sim_overrides
   std::map<std::string, double> robot_overrides;  ///< as CampaignOptions::robot_overrides
   std::uint64_t first_seed = 1;
   std::filesystem::path out_dir;

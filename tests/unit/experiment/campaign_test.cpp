@@ -89,6 +89,52 @@ TEST_F(CampaignTest, PlanOfAShardHoldsBothSystemsOfItsSeeds) {
   EXPECT_EQ(plan[3].dir, dir_ / "out" / "runs" / "context_free" / "seed-13");
 }
 
+// --worlds generated: pair i on the world of seed S0 + (i - 1) / K, shared by every system of the
+// pair (the baseline's too); the world folders live in OUT/worlds/.
+TEST_F(CampaignTest, GeneratedWorldsGiveEachGroupOfKPairsAWorldOfItsOwn) {
+  CampaignOptions o = options(5);
+  o.first_seed = 10;
+  o.generated_worlds = true;
+  o.pairs_per_world = 2;
+  o.rules_baseline = dir_ / "free.pl";
+  const std::vector<PlannedRun> plan = planRuns(o);
+  ASSERT_EQ(plan.size(), 15u);  // 5 pairs x 3 systems
+  const std::uint64_t expected_world[] = {10, 10, 11, 11, 12};
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    const std::size_t pair = k / 3;
+    EXPECT_EQ(plan[k].seed, 10 + pair);
+    ASSERT_TRUE(plan[k].world_seed);
+    EXPECT_EQ(*plan[k].world_seed, expected_world[pair]);
+    EXPECT_EQ(plan[k].world, generatedWorldDir(o.out_dir, expected_world[pair]));
+  }
+  EXPECT_EQ(plan[2].system, kBaseline);
+  EXPECT_EQ(generatedWorldDir(o.out_dir, 11), o.out_dir / "worlds" / "world-11");
+  // Without --worlds generated, K must stay 1, and the world is the one given.
+  CampaignOptions plain = options(2);
+  EXPECT_FALSE(planRuns(plain).front().world_seed);
+  EXPECT_EQ(planRuns(plain).front().world, plain.world);
+  plain.pairs_per_world = 2;
+  EXPECT_THROW(Campaign{plain}, InputError);
+  o.pairs_per_world = 0;
+  EXPECT_THROW(Campaign{o}, InputError);
+}
+
+// A generated world is written once (a resume reuses it) and completely: a folder left without
+// world.yaml by a killed run is replaced.
+TEST_F(CampaignTest, AGeneratedWorldIsWrittenOnceAndWhole) {
+  const fs::path dir = generatedWorldDir(dir_ / "out", 7);
+  fs::create_directories(dir);
+  std::ofstream(dir / "walls.pgm") << "half-written";
+  ensureGeneratedWorld(dir, 7);
+  ASSERT_TRUE(fs::exists(dir / "world.yaml"));
+  EXPECT_GT(fs::file_size(dir / "walls.pgm"), 1000u);
+  const auto written = fs::last_write_time(dir / "world.yaml");
+  ensureGeneratedWorld(dir, 7);
+  EXPECT_EQ(fs::last_write_time(dir / "world.yaml"), written);
+  for (const auto& e : fs::directory_iterator(dir.parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
 TEST_F(CampaignTest, BadOptionsAreInputErrors) {
   CampaignOptions o = options(2);
   o.runs = 0;
@@ -208,13 +254,12 @@ TEST_F(CampaignTest, AFolderWithoutAHazardScaleResumesAtScaleOne) {
   const std::atomic<bool> stop{false};
   fs::create_directories(dir_ / "out");
   // campaign.json without the keys added since (hazard scale, --sim, --robot): their defaults.
-  std::ofstream(dir_ / "out" / "campaign.json")
-      << nlohmann::json{{"model_version", kModelVersion},
-                        {"world", (dir_ / "world").lexically_normal().string()},
-                        {"rules_context", (dir_ / "context.pl").lexically_normal().string()},
-                        {"rules_free", (dir_ / "free.pl").lexically_normal().string()},
-                        {"duration_s", 300.0}}
-             .dump();
+  std::ofstream(dir_ / "out" / "campaign.json") << nlohmann::json{
+      {"model_version", kModelVersion},
+      {"world", (dir_ / "world").lexically_normal().string()},
+      {"rules_context", (dir_ / "context.pl").lexically_normal().string()},
+      {"rules_free", (dir_ / "free.pl").lexically_normal().string()},
+      {"duration_s", 300.0}}.dump();
   EXPECT_EQ(Campaign(options(1)).run(stop).data.context.size(), 1u);
   CampaignOptions o = options(1);
   o.hazard_scale = 1.5;
@@ -225,12 +270,11 @@ TEST_F(CampaignTest, AFolderOfAnOlderModelIsNotResumed) {
   const std::atomic<bool> stop{false};
   fs::create_directories(dir_ / "out");
   // campaign.json as ctxsar wrote it before the model version: its missions measured model 1.
-  std::ofstream(dir_ / "out" / "campaign.json")
-      << nlohmann::json{{"world", (dir_ / "world").lexically_normal().string()},
-                        {"rules_context", (dir_ / "context.pl").lexically_normal().string()},
-                        {"rules_free", (dir_ / "free.pl").lexically_normal().string()},
-                        {"duration_s", 300.0}}
-             .dump();
+  std::ofstream(dir_ / "out" / "campaign.json") << nlohmann::json{
+      {"world", (dir_ / "world").lexically_normal().string()},
+      {"rules_context", (dir_ / "context.pl").lexically_normal().string()},
+      {"rules_free", (dir_ / "free.pl").lexically_normal().string()},
+      {"duration_s", 300.0}}.dump();
   try {
     Campaign(options(1)).run(stop);
     FAIL() << "expected an InputError";

@@ -276,8 +276,9 @@ TEST(Paired, OutcomesInReportOrderThePrimaryFirstWithHolmOverTheSecondaryOnes) {
   EXPECT_EQ(p["primary"], "explored_m2.900");
   std::vector<std::string> names;
   for (const json& o : p["outcomes"]) names.push_back(o["name"]);
-  EXPECT_EQ(names, (std::vector<std::string>{"explored_m2.900", "explored_m2.600", "explored_m2.300",
-                                             "time_to_live_s", "victims_photographed"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"explored_m2.900", "explored_m2.600", "explored_m2.300",
+                                      "time_to_live_s", "victims_photographed"}));
   const json& primary = p["outcomes"][0];
   EXPECT_EQ(primary["role"], "primary");
   EXPECT_FALSE(primary.contains("p_holm"));
@@ -286,7 +287,8 @@ TEST(Paired, OutcomesInReportOrderThePrimaryFirstWithHolmOverTheSecondaryOnes) {
   for (const RunRecord& r : d.context_free) mnc += r.explored_m2.at(900) / 10.0;
   EXPECT_NEAR(primary["paired_t"]["mean_diff"].get<double>(), mc - mnc, 1e-9);
   EXPECT_NEAR(primary["relative_effect"]["estimate"].get<double>(), (mc - mnc) / mnc, 1e-12);
-  EXPECT_LE(primary["relative_effect"]["low"].get<double>(), primary["relative_effect"]["high"].get<double>());
+  EXPECT_LE(primary["relative_effect"]["low"].get<double>(),
+            primary["relative_effect"]["high"].get<double>());
   // Holm over the four secondary outcomes' paired-t p-values.
   std::vector<double> raw;
   for (std::size_t k = 1; k < names.size(); ++k) raw.push_back(p["outcomes"][k]["paired_t"]["p"]);
@@ -303,7 +305,8 @@ TEST(Paired, OutcomesInReportOrderThePrimaryFirstWithHolmOverTheSecondaryOnes) {
   const std::string md = reportMarkdown(d, summaryJson(d), {});
   const auto section = md.find("## Paired analysis (per seed)");
   ASSERT_NE(section, std::string::npos);
-  EXPECT_LT(md.find("| explored_m2.900 | primary |", section), md.find("| explored_m2.600 |", section));
+  EXPECT_LT(md.find("| explored_m2.900 | primary |", section),
+            md.find("| explored_m2.600 |", section));
   EXPECT_NE(md.find("Power of the paired t-test", section), std::string::npos);
 }
 
@@ -313,8 +316,9 @@ TEST(Paired, FewerThanTwoPairsGiveANote) {
   const json p = summaryJson(d)["paired"];
   EXPECT_EQ(p["pairs"], 1);
   EXPECT_FALSE(p.contains("outcomes"));
-  EXPECT_NE(reportMarkdown(d, summaryJson(d), {}).find("fewer than 2 seeds finished in both systems"),
-            std::string::npos);
+  EXPECT_NE(
+      reportMarkdown(d, summaryJson(d), {}).find("fewer than 2 seeds finished in both systems"),
+      std::string::npos);
 }
 
 TEST(Provenance, TheReportPrintsCommitsBuildsAndHashes) {
@@ -331,4 +335,67 @@ TEST(Provenance, TheReportPrintsCommitsBuildsAndHashes) {
 }
 
 }  // namespace
+
+// --baseline: the third system's runs, its rows, and context against it in "paired.baseline".
+TEST(Baseline, PairedAgainstTheBaselineHasPairedsShapeAndTheReportASection) {
+  ExperimentData d = paperData();
+  d.settings.rules_baseline = "best.pl";
+  d.baseline = paperTables().context_free;
+  for (RunRecord& r : d.baseline) r.explored_m2.at(900) += 100.0;  // a stronger fixed robot
+  const json s = summaryJson(d);
+  EXPECT_EQ(s["systems"]["baseline"]["runs"].size(), 10u);
+  EXPECT_EQ(s["settings"]["rules_baseline"], "best.pl");
+  EXPECT_EQ(s["paired"]["against"], "context_free");
+  const json& b = s["paired"]["baseline"];
+  EXPECT_EQ(b["against"], "baseline");
+  EXPECT_EQ(b["pairs"], 10);
+  const json& nc = s["paired"]["outcomes"][0];
+  EXPECT_NEAR(b["outcomes"][0]["paired_t"]["mean_diff"].get<double>(),
+              nc["paired_t"]["mean_diff"].get<double>() - 100.0, 1e-9);
+  EXPECT_EQ(count(runsCsv(d), "\nbaseline,"), 10u);
+  const std::string md = reportMarkdown(d, s, {});
+  const auto section = md.find("## Against the strongest fixed baseline");
+  ASSERT_NE(section, std::string::npos);
+  EXPECT_NE(md.find("| outcome | role | pairs | mean C | mean B | C − B (95 % CI)", section),
+            std::string::npos);
+  // Without a baseline there is neither key nor section.
+  const ExperimentData plain = paperData();
+  EXPECT_FALSE(summaryJson(plain)["paired"].contains("baseline"));
+  EXPECT_EQ(reportMarkdown(plain, summaryJson(plain), {}).find("strongest fixed baseline"),
+            std::string::npos);
+}
+
+// --worlds generated: per world the pairs on it, and the spread between and within worlds.
+TEST(Worlds, PerWorldRowsAndTheSpreadBetweenAndWithinWorlds) {
+  ExperimentData d = paperData();  // 10 pairs; put pairs 1-5 on world-1 and 6-10 on world-2
+  d.settings.world = kGeneratedWorlds;
+  d.settings.pairs_per_world = 5;
+  for (auto* runs : {&d.context, &d.context_free})
+    for (RunRecord& r : *runs) r.world = r.seed <= 5 ? "out/worlds/world-1" : "out/worlds/world-2";
+  const std::vector<WorldRow> rows = worldRows(d);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].world, "world-1");
+  EXPECT_EQ(rows[0].pairs, 5u);
+  double c = 0, nc = 0;
+  for (int k = 0; k < 5; ++k) {
+    c += d.context[k].explored_m2.at(900) / 5;
+    nc += d.context_free[k].explored_m2.at(900) / 5;
+  }
+  EXPECT_NEAR(rows[0].mean_c, c, 1e-9);
+  EXPECT_NEAR(rows[0].relative_effect, (c - nc) / nc, 1e-12);
+  const json w = summaryJson(d)["worlds"];
+  EXPECT_EQ(w["worlds"], 2);
+  EXPECT_NEAR(w["sd_diff_between_worlds"].get<double>(),
+              std::fabs(rows[0].mean_diff - rows[1].mean_diff) / std::sqrt(2.0), 1e-9);
+  EXPECT_FALSE(w["sd_diff_within_worlds"].is_null());  // 5 pairs per world
+  const std::string md = reportMarkdown(d, summaryJson(d), {});
+  EXPECT_NE(md.find("## Worlds"), std::string::npos);
+  EXPECT_NE(md.find("| world-2 | 5 |"), std::string::npos);
+  // One world: no section.
+  EXPECT_FALSE(summaryJson(paperData()).contains("worlds"));
+  const fs::path dir = tempDir();
+  drawWorldEffects(rows, "explored area at 15 min (m²)", dir / "w.png");
+  EXPECT_TRUE(isPng(dir / "w.png"));
+}
+
 }  // namespace ctxsar::experiment

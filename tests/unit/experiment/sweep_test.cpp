@@ -195,7 +195,7 @@ TEST(Sweep, RunsEverySettingOnTheSameSeedsRanksAndResumes) {
             "victims_mean,time_to_live_mean_s,failed");
   EXPECT_NE(csv.find("\n1," + r.rows[0].setting.id + ",highSpeed,"), std::string::npos) << csv;
   const std::string md = slurp(o.out_dir / "sweep.md");
-  EXPECT_NE(md.find("--rules-free " + (o.out_dir / "best.pl").string()), std::string::npos);
+  EXPECT_NE(md.find("--baseline " + (o.out_dir / "best.pl").string()), std::string::npos);
   EXPECT_NE(md.find("--hazard-scale 1.5 --sim laser_range_m=10 --seed 1001"), std::string::npos)
       << md;
   EXPECT_NE(md.find("`laser_range_m=10`"), std::string::npos) << md;
