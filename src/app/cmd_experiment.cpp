@@ -11,6 +11,7 @@
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/experiment/campaign.hpp>
 #include <ctxsar/experiment/condition_table.hpp>
+#include <ctxsar/experiment/equivalence.hpp>
 #include <ctxsar/experiment/report.hpp>
 #include <ctxsar/experiment/sweep.hpp>
 #include <ctxsar/robot/robot_options_text.hpp>
@@ -264,6 +265,31 @@ int runSweep(const SweepArgs& a) {
   return r.failed.empty() ? kExitOk : kExitCheckFailed;
 }
 
+struct EquivalenceArgs {
+  std::string base, candidate;
+  double margin = 0.10;
+  double system_margin = 0.15;
+  std::string out;
+};
+
+int runEquivalence(const EquivalenceArgs& a) {
+  experiment::EquivalenceOptions o;
+  o.margin = a.margin;
+  o.system_margin = a.system_margin;
+  const experiment::EquivalenceVerdict v =
+      experiment::compareRevisions(experiment::mergeExperiments({fs::path(a.base)}),
+                                   experiment::mergeExperiments({fs::path(a.candidate)}), o);
+  std::cout << v.markdown;
+  if (!a.out.empty()) {
+    std::ofstream md(a.out);
+    md << v.markdown;
+    std::ofstream js(fs::path(a.out).replace_extension(".json"));
+    js << v.json.dump(2) << "\n";
+    if (!md || !js) throw InputError(a.out, 0, "cannot write");
+  }
+  return v.equivalent ? kExitOk : kExitCheckFailed;
+}
+
 int runTable(const TableArgs& a) {
   std::vector<experiment::ConditionRow> rows;
   std::size_t failed = 0;
@@ -429,8 +455,33 @@ void registerExperimentCommand(CLI::App& app, Runner& run) {
   tb->footer("Exit codes: 0 success, 1 an experiment had failed runs, 2 bad input.");
   tb->callback([&run, targs] { run = [targs] { return runTable(*targs); }; });
 
-  e->callback([&run, args, m, sw, tb] {
-    if (m->parsed() || sw->parsed() || tb->parsed()) return;
+  auto eargs = std::make_shared<EquivalenceArgs>();
+  auto* eq = e->add_subcommand(
+      "equivalence",
+      "Are two revisions' experiments (same settings and seeds) equivalent? Two one-sided tests "
+      "on the mean area of every mission, and each system's 90 % interval (scripts/equivalence)");
+  eq->add_option("BASE", eargs->base, "the base revision's experiment folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  eq->add_option("NEW", eargs->candidate, "the new revision's experiment folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  eq->add_option("--margin", eargs->margin,
+                 "M: equivalent within +-M of the base mean area (a share: 0.10 is 10 %)")
+      ->check(positive(false))
+      ->capture_default_str();
+  eq->add_option("--system-margin", eargs->system_margin,
+                 "each system's 90 % interval of the area difference within +- this share")
+      ->check(positive(false))
+      ->capture_default_str();
+  eq->add_option("--out", eargs->out, "also write the verdict to FILE (.md) and FILE's .json");
+  eq->footer(
+      "Exit codes: 0 equivalent, 1 not shown equivalent, 2 bad input (settings or seeds\n"
+      "that differ, unfinished runs). docs/statistics.md.");
+  eq->callback([&run, eargs] { run = [eargs] { return runEquivalence(*eargs); }; });
+
+  e->callback([&run, args, m, sw, tb, eq] {
+    if (m->parsed() || sw->parsed() || tb->parsed() || eq->parsed()) return;
     run = [args] { return runExperiment(*args); };
   });
 }

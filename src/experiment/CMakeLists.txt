@@ -22,6 +22,7 @@ add_library(ctxsar_experiment_campaign STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/mission_runner.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sweep.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/condition_table.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/equivalence.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/report.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/figures.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/provenance.cpp)

@@ -226,4 +226,48 @@ std::vector<double> holm(std::span<const double> p) {
   return adjusted;
 }
 
+EquivalenceTest equivalenceTost(std::span<const double> candidate,
+                                std::span<const double> reference, double margin, double alpha) {
+  if (!(margin > 0.0) || !std::isfinite(margin))
+    throw InputError("", 0, "the equivalence margin must be a positive number");
+  if (!(alpha > 0.0 && alpha < 0.5)) throw InputError("", 0, "alpha must be in (0, 0.5)");
+  const auto moments = [](std::span<const double> x, const char* which) {
+    if (x.size() < 2)
+      throw InputError("", 0, std::string("the ") + which + " sample has fewer than 2 values");
+    double m = 0.0;
+    for (double v : x) {
+      if (!std::isfinite(v))
+        throw InputError("", 0,
+                         std::string("the ") + which + " sample has a value that is not finite");
+      m += v / x.size();
+    }
+    double ss = 0.0;
+    for (double v : x) ss += (v - m) * (v - m);
+    return std::pair{m, ss / (x.size() - 1)};
+  };
+  const auto [mc, vc] = moments(candidate, "candidate");
+  const auto [mr, vr] = moments(reference, "reference");
+  const double qc = vc / candidate.size(), qr = vr / reference.size();
+  if (qc + qr <= 0.0) throw InputError("", 0, "both samples have zero variance");
+  EquivalenceTest r;
+  r.n_candidate = candidate.size();
+  r.n_reference = reference.size();
+  r.mean_candidate = mc;
+  r.mean_reference = mr;
+  r.diff = mc - mr;
+  r.margin = margin;
+  const double se = std::sqrt(qc + qr);
+  r.df =
+      (qc + qr) * (qc + qr) / (qc * qc / (candidate.size() - 1) + qr * qr / (reference.size() - 1));
+  const boost::math::students_t t(r.df);
+  const double q = boost::math::quantile(boost::math::complement(t, alpha));
+  r.ci_low = r.diff - q * se;
+  r.ci_high = r.diff + q * se;
+  const double p_lower = boost::math::cdf(boost::math::complement(t, (r.diff + margin) / se));
+  const double p_upper = boost::math::cdf(t, (r.diff - margin) / se);
+  r.p = std::max(p_lower, p_upper);
+  r.equivalent = r.p < alpha;
+  return r;
+}
+
 }  // namespace ctxsar::experiment

@@ -84,6 +84,27 @@ struct PowerResult {
 /// @throws ctxsar::InputError if n < 2, sd_diff is not positive or a value is not finite.
 PowerResult pairedPower(double minimal_effect, double sd_diff, std::size_t n, double alpha = 0.05);
 
+/// Schuirmann's two one-sided tests (TOST) of the equivalence of two independent samples' means
+/// within ±margin (in the samples' unit), with Welch's standard error and degrees of freedom:
+/// equivalent when both one-sided tests reject at `alpha`, that is when the 1 − 2 alpha
+/// (90 %) confidence interval of the difference lies inside (−margin, margin).
+struct EquivalenceTest {
+  std::size_t n_candidate = 0, n_reference = 0;
+  double mean_candidate = 0.0, mean_reference = 0.0;
+  double diff = 0.0;    ///< mean_candidate − mean_reference
+  double ci_low = 0.0;  ///< the 1 − 2 alpha confidence interval of diff (Welch)
+  double ci_high = 0.0;
+  double df = 0.0;  ///< Welch–Satterthwaite
+  double margin = 0.0;
+  double p = 0.0;  ///< the larger of the two one-sided p-values
+  bool equivalent = false;
+};
+/// @throws ctxsar::InputError if a sample has fewer than 2 values, a value is not finite, both
+///         samples have zero variance, or the margin is not positive.
+EquivalenceTest equivalenceTost(std::span<const double> candidate,
+                                std::span<const double> reference, double margin,
+                                double alpha = 0.05);
+
 /// Holm's step-down adjustment of a family of p-values, in the given order (each adjusted p is
 /// min(1, max over the steps up to it of (m − k) p_(k))).
 std::vector<double> holm(std::span<const double> p);

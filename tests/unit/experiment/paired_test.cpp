@@ -78,3 +78,34 @@ TEST(Paired, HolmAndPearson) {
   EXPECT_NEAR(pearson(kA, std::vector<double>{2, 4, 6, 8, 10}), 1.0, 1e-12);
   EXPECT_TRUE(std::isnan(pearson(kA, std::vector<double>(5, 3.0))));
 }
+
+// TOST by hand: two samples of 4, means 10 and 10.5, each variance 2/3 (values m +- 1, m +- 0
+// ... here {m-1, m, m, m+1}): se = sqrt(2 * (2/3) / 4) = 0.57735, df = 6; the 90 % interval is
+// 0.5 +- 1.94318 * 0.57735 = (-0.62190, 1.62190).
+TEST(Equivalence, TostByHandAndItsVerdictIsTheIntervalInsideTheMargin) {
+  const std::vector<double> ref{9.0, 10.0, 10.0, 11.0}, cand{9.5, 10.5, 10.5, 11.5};
+  const EquivalenceTest wide = equivalenceTost(cand, ref, 2.0);
+  EXPECT_NEAR(wide.diff, 0.5, 1e-12);
+  EXPECT_NEAR(wide.df, 6.0, 1e-9);
+  EXPECT_NEAR(wide.ci_low, -0.62190, 1e-4);
+  EXPECT_NEAR(wide.ci_high, 1.62190, 1e-4);
+  EXPECT_TRUE(wide.equivalent);
+  // p is the upper one-sided test's: P(T_6 <= (0.5 - 2) / 0.57735 = -2.598) = 0.0204.
+  EXPECT_NEAR(wide.p, 0.0204, 5e-4);
+  const EquivalenceTest narrow = equivalenceTost(cand, ref, 1.5);  // the interval reaches 1.62
+  EXPECT_FALSE(narrow.equivalent);
+  EXPECT_GT(narrow.p, 0.05);
+  // Large identical samples are equivalent within a small margin; a shift of 20 % is not.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> area(4000.0, 1200.0);
+  std::vector<double> a(400), b(400), shifted(400);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    a[k] = area(rng);
+    b[k] = area(rng);
+    shifted[k] = 1.2 * area(rng);
+  }
+  EXPECT_TRUE(equivalenceTost(a, b, 400.0).equivalent);
+  EXPECT_FALSE(equivalenceTost(shifted, b, 400.0).equivalent);
+  EXPECT_THROW(equivalenceTost(a, b, 0.0), ctxsar::InputError);
+  EXPECT_THROW(equivalenceTost(std::vector<double>{1.0}, b, 1.0), ctxsar::InputError);
+}
