@@ -119,6 +119,15 @@ const std::vector<std::string>& simOptionKeys() {
   return keys;
 }
 
+double simOptionValue(const SimOptions& options, std::string_view key) {
+  const Field* f = find(key);
+  if (f == nullptr)
+    throw InputError("", 0, "unknown simulator constant '" + std::string(key) + "'");
+  if (f->real != nullptr) return options.*(f->real);
+  if (f->integer != nullptr) return options.*(f->integer);
+  return options.photo.*(f->photo);
+}
+
 void parseSimOverride(std::string_view text, SimOverrides& into) {
   const auto kv = splitKeyValue(text);
   if (!kv) bad(text, "expected KEY=VALUE, e.g. laser_beams=181 (keys: docs/simulation.md)");

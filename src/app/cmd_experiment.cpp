@@ -9,10 +9,12 @@
 #include <ctxsar/context/prolog_runtime.hpp>
 #include <ctxsar/context/reasoner.hpp>
 #include <ctxsar/core/error.hpp>
+#include <ctxsar/core/number_text.hpp>
 #include <ctxsar/experiment/campaign.hpp>
 #include <ctxsar/experiment/condition_table.hpp>
 #include <ctxsar/experiment/equivalence.hpp>
 #include <ctxsar/experiment/report.hpp>
+#include <ctxsar/experiment/robustness.hpp>
 #include <ctxsar/experiment/sweep.hpp>
 #include <ctxsar/robot/robot_options_text.hpp>
 #include <ctxsar/sim/sim_options_text.hpp>
@@ -265,6 +267,71 @@ int runSweep(const SweepArgs& a) {
   return r.failed.empty() ? kExitOk : kExitCheckFailed;
 }
 
+struct RobustnessArgs {
+  std::size_t runs = 10, confirm_runs = 30, confirm = 5;
+  std::size_t jobs = 0;  // 0: hardware concurrency
+  double duration_s = 900.0;
+  double factor = 2.0;
+  std::string only;  ///< KEY,KEY,...
+  std::string world, rules_context, rules_free;
+  std::uint64_t seed = 1;
+  std::string out = "out/robustness";
+  bool dry_run = false;
+};
+
+int runRobustnessStudy(const RobustnessArgs& a) {
+  experiment::RobustnessOptions o;
+  o.runs = a.runs;
+  o.confirm_runs = a.confirm_runs;
+  o.confirm = a.confirm;
+  o.factor = a.factor;
+  for (std::size_t start = 0; start < a.only.size();) {
+    const std::size_t comma = std::min(a.only.find(',', start), a.only.size());
+    if (comma > start) o.only.push_back(a.only.substr(start, comma - start));
+    start = comma + 1;
+  }
+  experiment::CampaignOptions& c = o.campaign;
+  c.jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
+  c.world = a.world.empty() ? shippedPath("maps/german_open_2008") : fs::path(a.world);
+  c.rules_context =
+      a.rules_context.empty() ? shippedPath("prolog/rules/context.pl") : fs::path(a.rules_context);
+  c.rules_free =
+      a.rules_free.empty() ? shippedPath("prolog/rules/context_free.pl") : fs::path(a.rules_free);
+  c.duration_s = a.duration_s;
+  c.first_seed = a.seed;
+  c.out_dir = a.out;
+  c.executable = selfExecutable();
+  c.build = buildInfo();
+  c.runs = o.runs;
+  c.validate();
+  const std::vector<experiment::RobustnessSetting> settings = experiment::robustnessSettings(o);
+  std::fprintf(stderr, "robustness: %zu settings x %zu pairs = %zu screen missions",
+               settings.size(), o.runs, settings.size() * o.runs * 2);
+  std::fprintf(stderr,
+               ", then up to %zu confirmations x %zu pairs (with the documented constants)\n",
+               o.confirm, o.confirm_runs);
+  std::fprintf(stderr, "left out (not physical constants):\n");
+  for (const auto& [key, why] : experiment::robustnessLeftOut())
+    std::fprintf(stderr, "  %s: %s\n", key.c_str(), why.c_str());
+  if (a.dry_run) {
+    for (const auto& s : settings)
+      std::printf("%s\t%s\n", s.id.c_str(), s.key.empty() ? "" : shortestNumber(s.value).c_str());
+    return kExitOk;
+  }
+  installStopHandlers();
+  const experiment::RobustnessReport r = experiment::runRobustness(
+      o, g_stop,
+      [](const std::string& line) { std::fprintf(stderr, "robustness: %s\n", line.c_str()); });
+  std::fprintf(
+      stderr,
+      "robustness: %zu screen settings and %zu confirmations done, %zu failed runs%s -> %s\n",
+      r.screen.size(), r.confirmations.size(), r.failed_runs,
+      r.interrupted ? ", interrupted (run the same command to resume)" : "",
+      (fs::path(a.out) / "robustness.md").c_str());
+  if (r.interrupted) return kExitInterrupted;
+  return r.failed_runs == 0 ? kExitOk : kExitCheckFailed;
+}
+
 struct EquivalenceArgs {
   std::string base, candidate;
   double margin = 0.10;
@@ -480,8 +547,46 @@ void registerExperimentCommand(CLI::App& app, Runner& run) {
       "that differ, unfinished runs). docs/statistics.md.");
   eq->callback([&run, eargs] { run = [eargs] { return runEquivalence(*eargs); }; });
 
-  e->callback([&run, args, m, sw, tb, eq] {
-    if (m->parsed() || sw->parsed() || tb->parsed() || eq->parsed()) return;
+  auto rargs = std::make_shared<RobustnessArgs>();
+  auto* rb = e->add_subcommand(
+      "robustness",
+      "Robustness to every constant: the experiment at the documented constants, then each "
+      "hazard, photo, victim-sensor and battery constant x F and / F; flagged ones confirmed");
+  rb->add_option("--runs", rargs->runs, "seed pairs per screen setting")
+      ->check(positive(true))
+      ->capture_default_str();
+  rb->add_option("--confirm-runs", rargs->confirm_runs, "seed pairs per confirmation")
+      ->check(positive(true))
+      ->capture_default_str();
+  rb->add_option("--confirm", rargs->confirm, "flagged settings confirmed, most influential first")
+      ->capture_default_str();
+  rb->add_option("--duration", rargs->duration_s, "simulated seconds per mission")
+      ->check(positive(false))
+      ->capture_default_str();
+  rb->add_option("--factor", rargs->factor,
+                 "F: each constant x F and / F (a probability on its odds)")
+      ->capture_default_str();
+  rb->add_option("--only", rargs->only, "KEY,KEY,...: only these constants (--sim keys)");
+  rb->add_option("--jobs", rargs->jobs, "missions at once (default: the number of cores)")
+      ->check(positive(true));
+  rb->add_option("--world", rargs->world, "world folder (default maps/german_open_2008)");
+  rb->add_option("--rules-context", rargs->rules_context, "as ctxsar experiment --rules-context");
+  rb->add_option("--rules-free", rargs->rules_free, "as ctxsar experiment --rules-free");
+  rb->add_option("--seed", rargs->seed, "first seed of the screen (confirmations: S0 + 1000 ...)")
+      ->check(kNonNegativeInteger)
+      ->capture_default_str();
+  rb->add_option("--out", rargs->out, "output folder")->capture_default_str();
+  rb->add_flag("--dry-run", rargs->dry_run,
+               "print the settings and the left-out keys, run nothing");
+  rb->footer(
+      "Writes OUT/screen/<setting>/ and OUT/confirm/<setting>/ (experiment folders), "
+      "robustness.md,\n"
+      "robustness.csv and fig_tornado.png. Resume: the same command again. Exit codes: 0 done,\n"
+      "1 a run failed, 2 bad input, 130 interrupted. docs/experiments.md.");
+  rb->callback([&run, rargs] { run = [rargs] { return runRobustnessStudy(*rargs); }; });
+
+  e->callback([&run, args, m, sw, tb, eq, rb] {
+    if (m->parsed() || sw->parsed() || tb->parsed() || eq->parsed() || rb->parsed()) return;
     run = [args] { return runExperiment(*args); };
   });
 }

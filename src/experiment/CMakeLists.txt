@@ -23,6 +23,7 @@ add_library(ctxsar_experiment_campaign STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/sweep.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/condition_table.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/equivalence.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/robustness.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/report.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/figures.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/provenance.cpp)

@@ -489,6 +489,94 @@ void drawWorldEffects(const std::vector<WorldRow>& rows, const std::string& samp
   writePng(s.get(), png);
 }
 
+void drawTornado(const std::vector<TornadoRow>& rows, const std::optional<double>& documented,
+                 const std::string& factor, const fs::path& png) {
+  std::vector<TornadoRow> sorted = rows;
+  const double d0 = documented.value_or(0.0);
+  const auto reach = [d0](const TornadoRow& r) {
+    return std::max(r.up ? std::fabs(*r.up - d0) : 0.0, r.down ? std::fabs(*r.down - d0) : 0.0);
+  };
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [&](const TornadoRow& a, const TornadoRow& b) { return reach(a) > reach(b); });
+  const int row_h = 22;
+  const int height = std::max(kHeight, 120 + row_h * static_cast<int>(sorted.size()));
+  Surface s(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, kWidth, height));
+  Context cr(cairo_create(s.get()));
+  cairo_t* c = cr.get();
+  background(c);
+  double lo = std::min(0.0, d0), hi = std::max(0.0, d0);
+  for (const TornadoRow& r : sorted) {
+    for (const auto& ci : {r.up_ci, r.down_ci}) {
+      if (!ci) continue;
+      lo = std::min(lo, ci->first);
+      hi = std::max(hi, ci->second);
+    }
+    for (const auto& v : {r.up, r.down}) {
+      if (!v) continue;
+      lo = std::min(lo, *v);
+      hi = std::max(hi, *v);
+    }
+  }
+  const double pad = std::max(0.02, (hi - lo) * 0.05);
+  const double left = 270, right = kWidth - 30, top = 60, bottom = height - 60;
+  const auto px = [&](double x) {
+    return left + (x - (lo - pad)) / (hi - lo + 2 * pad) * (right - left);
+  };
+  cairo_set_source_rgb(c, 0, 0, 0);
+  text(c, kWidth / 2.0, 22,
+       "Area effect (C − NC) / NC with each constant × " + factor + " and / " + factor, 0.5, 0.5,
+       17, true);
+  // Grid, ticks in percent.
+  cairo_set_line_width(c, 1);
+  for (double v : niceTicks(lo - pad, hi + pad, 8)) {
+    const double x = std::round(px(v)) + 0.5;
+    cairo_set_source_rgb(c, 0.88, 0.88, 0.88);
+    cairo_move_to(c, x, top);
+    cairo_line_to(c, x, bottom);
+    cairo_stroke(c);
+    cairo_set_source_rgb(c, 0, 0, 0);
+    text(c, x, bottom + 8, tickLabel(std::round(v * 1000.0) / 10.0) + " %", 0.5, 0.0, 13);
+  }
+  cairo_set_source_rgb(c, 0, 0, 0);
+  cairo_set_line_width(c, 1.5);
+  cairo_move_to(c, px(0.0), top);
+  cairo_line_to(c, px(0.0), bottom);
+  cairo_stroke(c);
+  if (documented) {
+    cairo_set_source_rgb(c, 0.3, 0.3, 0.3);
+    const double dash[] = {6, 4};
+    cairo_set_dash(c, dash, 2, 0);
+    cairo_move_to(c, px(d0), top);
+    cairo_line_to(c, px(d0), bottom);
+    cairo_stroke(c);
+    cairo_set_dash(c, nullptr, 0, 0);
+    text(c, px(d0) + 4, top - 4, "documented constants", 0.0, 1.0, 12);
+  }
+  for (std::size_t k = 0; k < sorted.size(); ++k) {
+    const TornadoRow& r = sorted[k];
+    const double y = top + row_h * (k + 0.5);
+    cairo_set_source_rgb(c, 0, 0, 0);
+    text(c, left - 10, y, r.label, 1.0, 0.5, 12);
+    for (const auto& [v, ci, rgb, dy] : {std::tuple{r.up, r.up_ci, kContextRgb, -4.0},
+                                         std::tuple{r.down, r.down_ci, kFreeRgb, 4.0}}) {
+      if (!v) continue;
+      setRgb(c, rgb);
+      if (ci) {
+        cairo_set_line_width(c, 1.5);
+        cairo_move_to(c, px(ci->first), y + dy);
+        cairo_line_to(c, px(ci->second), y + dy);
+        cairo_stroke(c);
+      }
+      cairo_arc(c, px(*v), y + dy, 4, 0, 2 * std::numbers::pi);
+      cairo_fill(c);
+    }
+  }
+  if (sorted.empty()) noData(c, (left + right) / 2, (top + bottom) / 2);
+  legend(c, right - 90, bottom + 38, {{"× " + factor, kContextRgb}});
+  legend(c, right - 200, bottom + 38, {{"/ " + factor, kFreeRgb}});
+  writePng(s.get(), png);
+}
+
 void drawMapsSideBySide(const fs::path& left_png, const std::string& left_caption,
                         const fs::path& right_png, const std::string& right_caption,
                         const fs::path& png) {

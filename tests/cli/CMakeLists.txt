@@ -82,12 +82,12 @@ set_tests_properties(cli_experiment_campaign PROPERTIES TIMEOUT 300)
 add_test(NAME cli_experiment_worlds
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiment_worlds.sh $<TARGET_FILE:ctxsar> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/experiment_worlds)
-set_tests_properties(cli_experiment_worlds PROPERTIES TIMEOUT 300)
+set_tests_properties(cli_experiment_worlds PROPERTIES TIMEOUT 300 LABELS long)
 # scripts/equivalence with both binaries given (no build): its outputs and exit codes.
 add_test(NAME cli_equivalence_script
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/equivalence_script.sh $<TARGET_FILE:ctxsar> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/equivalence_script)
-set_tests_properties(cli_equivalence_script PROPERTIES TIMEOUT 300)
+set_tests_properties(cli_equivalence_script PROPERTIES TIMEOUT 300 LABELS long)
 
 # ctxsar replay: a recorded 30 s mission (tests/data/replay/) replayed with its own rules, with
 # edited rules, truncated and malformed; and a fresh mission recorded and replayed.

@@ -236,4 +236,29 @@ ctxsar(2 experiment --runs 1 --world tests/data/worlds/small --baseline tests/da
 if(NOT last_err MATCHES "no_such.pl: no such rule file \\(--baseline\\)")
   message(FATAL_ERROR "a missing baseline file is not named:\n${last_err}")
 endif()
+
+# 12. The robustness study, two constants on the small world: every setting an experiment folder
+# whose missions ran with the scaled constant, the outputs written, and a rerun resumes without
+# running a mission again.
+ctxsar(0 experiment robustness --only com_height_m,victim_detect_max_prob --runs 2 --confirm-runs 2
+       --duration 10 --world tests/data/worlds/small --jobs 2 --out ${OUT}/robustness)
+expect_files(${OUT}/robustness robustness.md robustness.csv fig_tornado.png
+  screen/documented/runs.csv screen/com_height_m.x2/report.md screen/victim_detect_max_prob.div2/runs.csv)
+expect_lines(${OUT}/robustness/robustness.csv 6)
+file(READ ${OUT}/robustness/screen/com_height_m.div2/runs/context/seed-1/summary.json child)
+string(JSON com GET "${child}" sim_options com_height_m)
+if(NOT com EQUAL 0.125)
+  message(FATAL_ERROR "com_height_m.div2's mission ran with com_height_m ${com}")
+endif()
+if(NOT last_err MATCHES "left out \\(not physical constants\\):\n  stall_unsolvable_after_s")
+  message(FATAL_ERROR "robustness does not print the left-out keys:\n${last_err}")
+endif()
+file(SHA256 ${OUT}/robustness/screen/documented/runs/context/seed-1/summary.json before)
+ctxsar(0 experiment robustness --only com_height_m,victim_detect_max_prob --runs 2 --confirm-runs 2
+       --duration 10 --world tests/data/worlds/small --jobs 2 --out ${OUT}/robustness)
+file(SHA256 ${OUT}/robustness/screen/documented/runs/context/seed-1/summary.json after)
+if(NOT before STREQUAL after)
+  message(FATAL_ERROR "a rerun of the robustness study ran a finished mission again")
+endif()
+ctxsar(2 experiment robustness --only stall_unsolvable_after_s --out ${OUT}/robustness_bad)
 file(REMOVE_RECURSE ${OUT})

@@ -7,6 +7,7 @@
 #include <ctxsar/experiment/report.hpp>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,20 @@ void drawTimelines(const ExperimentData& data, const std::filesystem::path& png)
 /// between worlds.
 void drawWorldEffects(const std::vector<WorldRow>& rows, const std::string& sample_label,
                       const std::filesystem::path& png);
+
+/// One row of the robustness study's tornado plot: a constant, and the area effect (relative,
+/// (C − NC) / NC) with the constant scaled up and down, each with its 95 % interval.
+struct TornadoRow {
+  std::string label;
+  std::optional<double> up, down;
+  std::optional<std::pair<double, double>> up_ci, down_ci;
+};
+
+/// The tornado plot: a row per constant, ordered by its largest distance from the documented
+/// constants' effect (`documented`, a vertical line), the effect at × F and / F as dots with their
+/// intervals, and the zero line.
+void drawTornado(const std::vector<TornadoRow>& rows, const std::optional<double>& documented,
+                 const std::string& factor, const std::filesystem::path& png);
 
 /// The two PNG maps side by side, scaled to the same height, with a caption over each.
 /// @throws ctxsar::InputError when a map cannot be read as PNG or the output cannot be written.

@@ -21,6 +21,10 @@ using SimOverrides = std::map<std::string, double>;
 /// one boolean, `comm_requires_line_of_sight`.
 const std::vector<std::string>& simOptionKeys();
 
+/// The value of the field `key` in `options` (an integer field as a double). Throws
+/// ctxsar::InputError for an unknown key.
+double simOptionValue(const SimOptions& options, std::string_view key);
+
 /// Parses "KEY=VALUE" into `into` (VALUE a finite number; an integer for an integer field).
 /// Throws ctxsar::InputError saying what was expected for a missing '=', an unknown key (with
 /// the closest known one), a value that is not a number of the field's type, or a key given

@@ -11,7 +11,7 @@ if(TARGET ctxsar_experiment)
   ctxsar_test(experiment_provenance_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/provenance_test.cpp
     LINKS ctxsar::experiment_campaign)
   ctxsar_test(experiment_campaign_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.cpp
-    LINKS ctxsar::experiment_campaign)
+    LINKS ctxsar::experiment_campaign ctxsar::sim)
   ctxsar_test(experiment_condition_table_test
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/condition_table_test.cpp LINKS ctxsar::experiment_campaign)
   if(TARGET ctxsar_context)

@@ -4,6 +4,8 @@
 
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/experiment/campaign.hpp>
+#include <ctxsar/experiment/robustness.hpp>
+#include <ctxsar/sim/sim_options_text.hpp>
 
 #include <gtest/gtest.h>
 
@@ -384,6 +386,45 @@ TEST_F(CampaignTest, MergeKeepsFailuresNoOtherShardFinished) {
   const ExperimentData m = mergeExperiments({o.out_dir});
   EXPECT_EQ(m.failed.size(), 2u);
   EXPECT_EQ(m.context.size(), 2u);
+}
+
+// The robustness study's settings: the documented constants, then each constant x F and / F; a
+// probability is scaled on its odds, so that it stays in (0, 1); left-out keys are refused by
+// name with their reason.
+TEST(Robustness, SettingsScaleEachConstantUpAndDownAndProbabilitiesOnTheirOdds) {
+  EXPECT_DOUBLE_EQ(robustnessScaled(0.25, 2.0, RobustnessScale::kRatio), 0.5);
+  EXPECT_DOUBLE_EQ(robustnessScaled(0.5, 2.0, RobustnessScale::kOdds), 2.0 / 3.0);  // odds 1 -> 2
+  EXPECT_DOUBLE_EQ(robustnessScaled(0.9, 2.0, RobustnessScale::kOdds), 18.0 / 19.0);
+  EXPECT_DOUBLE_EQ(robustnessScaled(0.9, 0.5, RobustnessScale::kOdds), 4.5 / 5.5);
+  RobustnessOptions o;
+  const std::vector<RobustnessSetting> all = robustnessSettings(o);
+  ASSERT_EQ(all.size(), 1 + 2 * robustnessConstants().size());
+  EXPECT_EQ(all.front().id, "documented");
+  o.only = {"com_height_m", "victim_detect_max_prob"};
+  const std::vector<RobustnessSetting> some = robustnessSettings(o);
+  ASSERT_EQ(some.size(), 5u);
+  EXPECT_EQ(some[1].id, "com_height_m.x2");
+  EXPECT_DOUBLE_EQ(some[1].value, 0.5);
+  EXPECT_DOUBLE_EQ(some[2].value, 0.125);
+  EXPECT_EQ(some[3].id, "victim_detect_max_prob.x2");
+  EXPECT_GT(some[3].value, 0.9);
+  EXPECT_LT(some[3].value, 1.0);
+  o.only = {"stall_unsolvable_after_s"};
+  try {
+    robustnessSettings(o);
+    ADD_FAILURE() << "a left-out key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a definition"), std::string::npos) << e.what();
+  }
+  o.only = {};
+  o.factor = 1.0;
+  EXPECT_THROW(robustnessSettings(o), InputError);
+  // Every constant is a --sim key whose scaled values pass the simulator's ranges.
+  for (const RobustnessSetting& s : all) {
+    if (s.key.empty()) continue;
+    ctxsar::sim::SimOptions check;
+    EXPECT_NO_THROW(ctxsar::sim::applySimOverrides({{s.key, s.value}}, check)) << s.id;
+  }
 }
 
 }  // namespace
