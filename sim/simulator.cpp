@@ -34,6 +34,10 @@ void fraction(double v, const char* field) {
 double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 
 constexpr double kGravity_mps2 = 9.81;
+/// The length of path over which the rate of change of the body's tilt is measured (roll-over's
+/// dynamic term): a wheel's radius (the P3-AT's 21.5 cm wheels), the scale at which a wheel feels
+/// a change of slope; fixed, so that the rate does not depend on the grid's resolution.
+constexpr double kTiltRateBaseline_m = 0.1;
 
 /// The sources of randomness (docs/simulation.md, "Random numbers"). Each draws from an engine
 /// of its own, seeded from (mission seed, source), so that how often one source draws (a laser
@@ -211,7 +215,6 @@ struct Simulator::Impl {
   Fate fate = Fate::kAlive;
   std::optional<double> ttl;
   double pitch_rad = 0.0, roll_rad = 0.0;
-  double rock_pitch_rad = 0.0, rock_roll_rad = 0.0;  // the rocking part of them
   double next_victim_s = 0.0;
   int next_fp_id = 0;
   std::map<int, Point3d> false_positives;  // id -> where the phantom is
@@ -404,23 +407,28 @@ struct Simulator::Impl {
     const long i = cellIndex(x, y);
     return i >= 0 && hole[i];
   }
-  /// The ground a wheel rolls on at (x, y): bilinear between the cells' centres, so that a ramp
-  /// is a plane and a step a ramp one cell long; a hole is bridged at its rim's height (a robot
-  /// whose centre enters it falls). Cells beyond the border repeat the border's.
+  /// The ground a wheel rolls on at (x, y): bilinear between the centres of the floor cells
+  /// around it, so that a ramp is a plane and a step a ramp one cell long; a hole is bridged at
+  /// its rim's height (a robot whose centre enters it falls). Wall and outside cells take no
+  /// part (their height is not ground a wheel can touch): the weights of the floor cells among
+  /// the four are renormalised, and with none of them the point's own cell gives the height.
   double surfaceAt(double x, double y) const {
     const double fx = (x - g.origin_x_m) / g.resolution_m - 0.5;
     const double fy = (y - g.origin_y_m) / g.resolution_m - 0.5;
-    const double x0 = std::clamp(std::floor(fx), -1.0, static_cast<double>(g.width));
-    const double y0 = std::clamp(std::floor(fy), -1.0, static_cast<double>(g.height));
-    const double tx = std::clamp(fx - x0, 0.0, 1.0), ty = std::clamp(fy - y0, 0.0, 1.0);
-    const auto at = [&](double cx, double cy) {
-      const int ix = static_cast<int>(std::clamp(cx, 0.0, g.width - 1.0));
-      const int iy = static_cast<int>(std::clamp(cy, 0.0, g.height - 1.0));
-      return static_cast<double>(surface_m[static_cast<std::size_t>(iy) * g.width + ix]);
-    };
-    const double low = at(x0, y0) + tx * (at(x0 + 1, y0) - at(x0, y0));
-    const double high = at(x0, y0 + 1) + tx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
-    return low + ty * (high - low);
+    const double x0 = std::floor(fx), y0 = std::floor(fy);
+    const double tx = fx - x0, ty = fy - y0;
+    double sum = 0.0, weight = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const double cx = x0 + (k & 1), cy = y0 + (k >> 1);
+      if (cx < 0.0 || cy < 0.0 || cx >= g.width || cy >= g.height) continue;
+      const std::size_t i = static_cast<std::size_t>(cy) * g.width + static_cast<std::size_t>(cx);
+      if (block[i] != kFree) continue;
+      const double w = ((k & 1) ? tx : 1.0 - tx) * ((k >> 1) ? ty : 1.0 - ty);
+      sum += w * surface_m[i];
+      weight += w;
+    }
+    if (weight > 1e-12) return sum / weight;
+    return groundAt(x, y);
   }
 
   /// Number of wall or outside cells the footprint at (x, y) overlaps.
@@ -652,36 +660,37 @@ struct Simulator::Impl {
   /// Statically when the centre of mass is past that line; dynamically when the rotational
   /// energy of the rate, about the contact line, lifts the centre of mass past it.
   bool tipsAbout(double tilt, double rate, double half_base) const {
-    const double margin = std::atan2(half_base, o.com_height_m) - std::fabs(tilt);
-    if (margin <= 0.0) return true;
-    const double toward = tilt >= 0.0 ? rate : -rate;
-    if (toward <= 0.0) return false;
+    const double tip = std::atan2(half_base, o.com_height_m);
+    if (std::fabs(tilt) >= tip) return true;
+    if (rate == 0.0) return false;
+    // The edge the rotation turns the body toward: the near one when it leans further, the far
+    // one when it swings back (over a crest).
+    const double margin = tip - (rate > 0.0 ? tilt : -tilt);
     const double arm = std::hypot(half_base, o.com_height_m);
     const double inertia = arm * arm + o.body_gyration_m * o.body_gyration_m;  // per unit mass
-    return 0.5 * inertia * toward * toward >= kGravity_mps2 * arm * (1.0 - std::cos(margin));
+    return 0.5 * inertia * rate * rate >= kGravity_mps2 * arm * (1.0 - std::cos(margin));
   }
 
-  /// The body's pitch and roll this step (pitch_rad, roll_rad): the terrain's, and rubble rocking
-  /// it at random (rock_pitch_rad, rock_roll_rad), more at speed.
+  /// The body's pitch and roll this step as the sensors feel them (pitch_rad, roll_rad): the
+  /// terrain's, and rubble rocking it at random, more at speed.
   void rock(double speed_frac) {
     double tp = 0.0, tr = 0.0;
     terrainTilt(tp, tr);
     const double sigma = o.tilt_rough_std_rad * roughAt(pose.x_m, pose.y_m) *
                          (o.tilt_speed_floor + (1.0 - o.tilt_speed_floor) * speed_frac);
-    rock_pitch_rad = sigma * rocking_rng.normal();
-    rock_roll_rad = sigma * rocking_rng.normal();
-    pitch_rad = tp + rock_pitch_rad;
-    roll_rad = tr + rock_roll_rad;
+    pitch_rad = tp + sigma * rocking_rng.normal();
+    roll_rad = tr + sigma * rocking_rng.normal();
   }
 
   /// Roll-over during a step that moved the robot from (x0, y0) to its pose at `v` (signed, m/s,
   /// along the heading). Checked every 1/8 cell along the way, so that no speed steps over a
-  /// narrow place where it would tip: the body's tilt (the terrain's plus this step's rocking)
-  /// and the rate at which the terrain turns it, v times the change of the terrain's tilt per
-  /// metre along the path (over one cell, centred).
+  /// narrow place where it would tip: the body's tilt on the terrain and the rate at which the
+  /// terrain turns it, v times the change of that tilt per metre along the path (over
+  /// kTiltRateBaseline_m, centred). The rubble's random rocking is left out: it is drawn anew
+  /// every step, so its part would depend on the step's length.
   bool rollsOver(double x0, double y0, double v) const {
     const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
-    const double h = 0.5 * g.resolution_m;
+    const double h = 0.5 * kTiltRateBaseline_m;
     const double dx = pose.x_m - x0, dy = pose.y_m - y0;
     const int n =
         std::max(1, static_cast<int>(std::ceil(std::hypot(dx, dy) / (g.resolution_m / 8.0))));
@@ -692,21 +701,21 @@ struct Simulator::Impl {
       terrainTilt(x + h * c, y + h * s, pose.yaw_rad, fp, fr);
       terrainTilt(x - h * c, y - h * s, pose.yaw_rad, bp, br);
       const double pitch_rate = v * (fp - bp) / (2.0 * h), roll_rate = v * (fr - br) / (2.0 * h);
-      if (tipsAbout(tp + rock_pitch_rad, pitch_rate, o.wheelbase_m / 2.0) ||
-          tipsAbout(tr + rock_roll_rad, roll_rate, o.track_width_m / 2.0))
+      if (tipsAbout(tp, pitch_rate, o.wheelbase_m / 2.0) ||
+          tipsAbout(tr, roll_rate, o.track_width_m / 2.0))
         return true;
     }
     return false;
   }
 
-  /// The robot drove `ds` metres at v, ending at (x, y), heading yaw, in cell c: does a stall
-  /// begin? Drawn by place (docs/simulation.md, "Hazards"). Each visit of a cell (the robot's
-  /// centre entering it) draws a uniform u from (seed, cell, how often the cell was entered
-  /// before); the visit's hazard, the sum of rate / |v| over the metres driven in it, ends in a
-  /// stall when it reaches -ln(1 - u). So a crossing of the whole cell at constant speed stalls
-  /// with 1 - exp(-rate * cell / |v|), a short dither across its edge with a short crossing's
+  /// The robot drove for `dt` seconds under the command v, ending at (x, y), heading yaw, in cell
+  /// c: does a stall begin? Drawn by place (docs/simulation.md, "Hazards"). Each visit of a cell
+  /// (the robot's centre entering it) draws a uniform u from (seed, cell, how often the cell was
+  /// entered before); the visit's hazard, the sum of rate * dt over the time spent driving in it,
+  /// ends in a stall when it reaches -ln(1 - u). So a crossing of the whole cell at speed v stalls
+  /// with 1 - exp(-rate * cell / v), a short dither across its edge with a short crossing's
   /// chance, and two robots that cross the same cell meet the same luck.
-  bool stallExposure(long c, double v, double ds, double x, double y, double yaw) {
+  bool stallExposure(long c, double v, double dt, double x, double y, double yaw) {
     if (c != visit_cell) {
       visit_cell = c;
       const double u = unitOf(mix(mix(stall_key ^ static_cast<std::uint64_t>(c)) + entries[c]++));
@@ -714,7 +723,7 @@ struct Simulator::Impl {
       visit_hazard = 0.0;
     }
     const double speed = std::fabs(v);
-    if (speed <= 0.0 || ds <= 0.0) return false;
+    if (speed <= 0.0 || dt <= 0.0) return false;
     double tp = 0.0, tr = 0.0;
     terrainTilt(x, y, yaw, tp, tr);
     const double slope = std::max(std::fabs(tp), std::fabs(tr));
@@ -723,7 +732,7 @@ struct Simulator::Impl {
     const double rate = o.stall_rate_per_s * o.hazard_scale * hardness *
                         std::pow(speed / o.stall_ref_speed_mps, o.stall_speed_exponent);
     if (rate <= 0.0) return false;
-    visit_hazard += rate * ds / speed;
+    visit_hazard += rate * dt;
     if (visit_hazard < visit_threshold) return false;
     visit_cell = -1;  // once freed, the robot meets the cell's next luck
     return true;
@@ -786,7 +795,7 @@ struct Simulator::Impl {
       done = k;
       if (holeAt(x, y)) break;
       const long c = cellIndex(x, y);
-      if (c >= 0 && stallExposure(c, v, std::fabs(ds) / n_sub, x, y, mid)) {
+      if (c >= 0 && stallExposure(c, v, dt / n_sub, x, y, mid)) {
         stall_began = true;
         break;
       }

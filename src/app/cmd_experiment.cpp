@@ -172,7 +172,8 @@ int runExperiment(const ExperimentArgs& a) {
   experiment::writeOutputs(r.data, o.out_dir);
 
   const std::size_t total = experiment::planRuns(o).size();
-  const std::size_t done = r.data.context.size() + r.data.context_free.size();
+  const std::size_t done =
+      r.data.context.size() + r.data.context_free.size() + r.data.baseline.size();
   std::fprintf(stderr,
                "experiment: %zu/%zu runs done (%zu already done before), %zu failed, %s wall%s -> "
                "%s\n",
@@ -350,7 +351,13 @@ int runEquivalence(const EquivalenceArgs& a) {
   if (!a.out.empty()) {
     std::ofstream md(a.out);
     md << v.markdown;
-    std::ofstream js(fs::path(a.out).replace_extension(".json"));
+    // FILE.md and FILE.json (FILE.md.json for an --out without the .md extension).
+    fs::path json_file = a.out;
+    if (json_file.extension() == ".md")
+      json_file.replace_extension(".json");
+    else
+      json_file += ".json";
+    std::ofstream js(json_file);
     js << v.json.dump(2) << "\n";
     if (!md || !js) throw InputError(a.out, 0, "cannot write");
   }

@@ -5,6 +5,7 @@
 
 #include <ctxsar/core/error.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -75,7 +76,10 @@ EquivalenceVerdict compareRevisions(const ExperimentData& base, const Experiment
     throw InputError("", 0, "the equivalence margins must be positive");
   requireSame(base.settings, candidate.settings);
   for (const ExperimentData* d : {&base, &candidate}) {
-    if (!d->failed.empty() || d->context.size() != d->settings.seeds.size() ||
+    const bool failed = std::any_of(d->failed.begin(), d->failed.end(), [](const FailedRun& f) {
+      return f.system == kContext || f.system == kContextFree;
+    });
+    if (failed || d->context.size() != d->settings.seeds.size() ||
         d->context_free.size() != d->settings.seeds.size())
       throw InputError("", 0,
                        "an experiment has unfinished or failed runs: finish it (resume) first");

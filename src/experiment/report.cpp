@@ -655,12 +655,13 @@ std::vector<WorldRow> worldRows(const ExperimentData& data) {
   std::map<std::string, std::vector<std::pair<double, double>>> by_world;
   std::set<std::string> worlds;
   for (const auto* runs : {&data.context, &data.context_free})
-    for (const RunRecord& r : *runs) worlds.insert(r.world);
+    for (const RunRecord& r : *runs)
+      worlds.insert(fs::path(r.world).lexically_normal().filename().string());
   if (worlds.size() < 2 && data.settings.world != kGeneratedWorlds) return {};
   for (const RunRecord& c : data.context) {
     const RunRecord* f = bySeed(data.context_free, c.seed);
-    if (f == nullptr || f->world != c.world) continue;
-    const std::string name = fs::path(c.world).filename().string();
+    const std::string name = fs::path(c.world).lexically_normal().filename().string();
+    if (f == nullptr || fs::path(f->world).lexically_normal().filename().string() != name) continue;
     if (!by_world.contains(name)) order.push_back(name);
     by_world[name].emplace_back(primary(c), primary(*f));
   }
@@ -720,8 +721,9 @@ json worldsJson(const ExperimentData& data) {
   std::size_t n = 0;
   for (const RunRecord& c : data.context) {
     const RunRecord* f = bySeed(data.context_free, c.seed);
-    if (f == nullptr || f->world != c.world) continue;
-    const auto it = world_mean.find(fs::path(c.world).filename().string());
+    const std::string name = fs::path(c.world).lexically_normal().filename().string();
+    if (f == nullptr || fs::path(f->world).lexically_normal().filename().string() != name) continue;
+    const auto it = world_mean.find(name);
     if (it == world_mean.end()) continue;
     const double d = primary(c) - primary(*f) - it->second;
     ss += d * d;

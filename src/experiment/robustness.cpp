@@ -136,6 +136,12 @@ const std::vector<std::pair<std::string, std::string>>& robustnessLeftOut() {
       {"hole_depth_m",
        "the world's geometry, seen only by the tilted laser: a hole is fatal at any depth"},
       {"clutter_samples", "a computation: how finely the victim sensor's clutter is sampled"},
+      {"robot_radius_m",
+       "the footprint the navigator plans for: another robot, not another constant"},
+      {"tilt_rough_std_rad",
+       "the rubble's rocking corrupts the lasers only (roll-over leaves it out)"},
+      {"tilt_speed_floor",
+       "the rubble's rocking corrupts the lasers only (roll-over leaves it out)"},
   };
   return left_out;
 }
@@ -279,7 +285,12 @@ RobustnessReport runRobustness(const RobustnessOptions& o, const std::atomic<boo
   if (!screened) md << "\n> The screen is not complete: run the same command again to resume.\n";
   md << "\n## Confirmations\n\n";
   if (report.confirmations.empty()) {
-    md << (screened ? "No setting was flagged.\n" : "Not yet run.\n");
+    const bool any_flagged = std::any_of(report.screen.begin(), report.screen.end(),
+                                         [](const RobustnessResult& r) { return r.flagged; });
+    md << (!screened        ? "Not yet run: the screen is not complete.\n"
+           : !any_flagged   ? "No setting was flagged.\n"
+           : o.confirm == 0 ? "Settings were flagged; none confirmed (--confirm 0).\n"
+                            : "Not yet run: run the same command again to resume.\n");
   } else {
     md << "| setting | value | pairs | area effect (95 % CI) | time to live C − NC, s (95 % CI) "
           "| the conclusion |\n|---|---:|---:|---|---|---|\n";

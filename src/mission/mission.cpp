@@ -3,8 +3,8 @@
 #include <ctxsar/context/snapshot_json.hpp>
 #include <ctxsar/core/error.hpp>
 #include <ctxsar/mission/map_picture.hpp>
-#include <ctxsar/mission/mission_control.hpp>
 #include <ctxsar/mission/mission.hpp>
+#include <ctxsar/mission/mission_control.hpp>
 #include <ctxsar/mission/parameter_timeline.hpp>
 #include <ctxsar/mission/snapshot_builder.hpp>
 #include <ctxsar/mission/victim_manager.hpp>
@@ -19,8 +19,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -347,9 +347,15 @@ struct Mission::Impl {
   void setGoal(GoalKind kind, const robot::Waypoint& w, double t_s);
   context::SnapshotPtr snapshot(double t_s);
   CycleMetrics metrics() const {
-    return {mapper->exploredAreaM2(), victims.victimsPhotographed(), victims.confirmedCount(),
-            sim->battery(), sim->stalled(), sim->stalls().size(), sim->distanceTravelled(),
-            sim->alive(), sim->inComm()};
+    return {mapper->exploredAreaM2(),
+            victims.victimsPhotographed(),
+            victims.confirmedCount(),
+            sim->battery(),
+            sim->stalled(),
+            sim->stalls().size(),
+            sim->distanceTravelled(),
+            sim->alive(),
+            sim->inComm()};
   }
   /// Re-expresses points of the simulator's (true) frame in the robot's estimated frame:
   /// compose(pose, compose(inverse(truth), point)), with the sines and cosines of both
@@ -386,7 +392,8 @@ void Mission::Impl::load() {
   world = sim::World::load(yaml);
   if (opt.start) {
     if (!world->isFloorAt(opt.start->x_m, opt.start->y_m))
-      throw InputError(yaml.string(), 0, "the start given instead of the world's is not on its floor");
+      throw InputError(yaml.string(), 0,
+                       "the start given instead of the world's is not on its floor");
     world = sim::World(world->walls(), world->terrain(), world->victims(), world->commStations(),
                        world->events(), *opt.start, world->aprioriPath(), world->source());
   }
@@ -437,8 +444,10 @@ void Mission::Impl::load() {
   auto failing = [this] { return sim->faultActive(sim::SimEventType::kPlannerFailure); };
   nav = std::make_unique<robot::Navigator>(
       no,
-      std::make_unique<sim::FailingPlanner>(std::make_unique<robot::OmplPlanner>(no.coarse), failing),
-      std::make_unique<sim::FailingPlanner>(std::make_unique<robot::OmplPlanner>(no.fine), failing));
+      std::make_unique<sim::FailingPlanner>(std::make_unique<robot::OmplPlanner>(no.coarse),
+                                            failing),
+      std::make_unique<sim::FailingPlanner>(std::make_unique<robot::OmplPlanner>(no.fine),
+                                            failing));
 
   const auto& s = world->start();
   pose = {s.x_m, s.y_m, s.yaw_rad};
@@ -520,7 +529,8 @@ void Mission::Impl::perceive(const sim::StepOutput& out) {
     cloud.no_returns.push_back({w.x_m, w.y_m, h.z_m});
   }
   const bool swept = !out.tilted.hits.empty() || !out.tilted.no_returns.empty();  // else a dropout
-  if (swept && elevation.integrate(cloud)) elevation.detectAhead(pose, out.tilted.sensor_origin.z_m);
+  if (swept && elevation.integrate(cloud))
+    elevation.detectAhead(pose, out.tilted.sensor_origin.z_m);
   elevation_timer.stop();
   if (out.victim_sensor_ran && !out.detections.empty()) {
     std::vector<sim::VictimDetection> ds = out.detections;
@@ -966,8 +976,8 @@ MissionSummary Mission::run() {
   sum.profile.recoveries = m.nav->stats().recoveries;
   for (std::size_t i = 0; i < m.nav->stats().by_status.size(); ++i)
     if (m.nav->stats().by_status[i] > 0)
-      sum.profile.plans_by_status[std::string(
-          robot::toString(static_cast<robot::PlanStatus>(i)))] = m.nav->stats().by_status[i];
+      sum.profile.plans_by_status[std::string(robot::toString(static_cast<robot::PlanStatus>(i)))] =
+          m.nav->stats().by_status[i];
   if (!m.opt.out_dir.empty()) {
     changes.close();  // complete before the timeline reads it
     ScopedTimer timer(sum.pictures_s);
@@ -975,11 +985,20 @@ MissionSummary Mission::run() {
   }
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (!m.opt.out_dir.empty()) {
-    std::ofstream s(m.opt.out_dir / "summary.json", std::ios::trunc);
-    s << sum.toJson() << "\n";
-    s.flush();
-    if (!s)
-      throw InputError((m.opt.out_dir / "summary.json").string(), 0, "cannot write the summary");
+    // Written beside and renamed: summary.json marks a finished mission (an experiment's resume
+    // skips it), so it never exists half-written, even if the process is killed meanwhile.
+    const std::filesystem::path file = m.opt.out_dir / "summary.json";
+    std::filesystem::path tmp = file;
+    tmp += ".tmp";
+    {
+      std::ofstream s(tmp, std::ios::trunc);
+      s << sum.toJson() << "\n";
+      s.flush();
+      if (!s) throw InputError(file.string(), 0, "cannot write the summary");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, file, ec);
+    if (ec) throw InputError(file.string(), 0, "cannot write the summary: " + ec.message());
   }
   return sum;
 }

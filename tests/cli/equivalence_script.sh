@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # scripts/equivalence through the real binary, both revisions given as binaries (no build): the
-# same binary twice gives identical missions, a verdict from `ctxsar experiment equivalence`
-# (3 seeds are too few to show equivalence within 10 %: exit 1, "not shown equivalent"), the
-# .md and .json written; experiments of other settings are refused (exit 2).
+# same binary twice gives identical missions (a difference of 0), a verdict from `ctxsar
+# experiment equivalence` (a margin of 0.1 % is far too narrow for 3 seeds: exit 1, "not shown
+# equivalent"), the .md and .json written; experiments of other settings are refused (exit 2).
 #   equivalence_script.sh CTXSAR WORKDIR OUT
 set -euo pipefail
 ctxsar=$1
@@ -14,7 +14,7 @@ fail() {
   exit 1
 }
 code=0
-scripts/equivalence HEAD --seeds 3 --duration 30 --jobs 2 --base-binary "$ctxsar" \
+scripts/equivalence HEAD --seeds 3 --duration 30 --jobs 2 --margin 0.001 --base-binary "$ctxsar" \
   --new-binary "$ctxsar" --out "$out" > "$out.log" 2>&1 || code=$?
 [ $code -eq 1 ] || fail "exit $code, expected 1 (not shown equivalent): $(tail -5 "$out.log")"
 grep -q 'Verdict: not shown equivalent' "$out/equivalence.md" || fail "no verdict in equivalence.md"
@@ -23,7 +23,8 @@ grep -q '"diff": 0.0' "$out/equivalence.json" || fail "the same binary twice did
 cmp <(cut -d, -f1-11 "$out/base/runs.csv") <(cut -d, -f1-11 "$out/new/runs.csv") ||
   fail "the same binary gave different missions"
 # Other settings: refused.
-"$ctxsar" experiment --runs 2 --duration 20 --jobs 2 --out "$out/short" > /dev/null 2>&1
+"$ctxsar" experiment --runs 2 --duration 20 --jobs 2 --out "$out/short" > "$out/short.log" 2>&1 ||
+  fail "the short experiment failed: $(tail -3 "$out/short.log")"
 code=0
 "$ctxsar" experiment equivalence "$out/base" "$out/short" > "$out/bad.log" 2>&1 || code=$?
 [ $code -eq 2 ] || fail "experiments of other settings: exit $code, expected 2"

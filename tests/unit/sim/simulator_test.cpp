@@ -802,3 +802,26 @@ TEST(Simulator, StallsAreDrawnByPlace) {
   EXPECT_GT(a, 150.0);  // in the rubble
   EXPECT_EQ(a, b);
 }
+
+// A raised walkway between walls (the generated worlds' ramps and stairs have walls of height 0
+// along them): walls are not ground, so the surface next to them is the walkway's and the body
+// does not lean toward the wall. With walls mixed into the surface, the sample half a cell from
+// the wall would drop by 0.24 m, a false roll of 22 deg that counts as slope in the stall hazard.
+TEST(Simulator, WallsBesideARaisedWalkwayAreNotGround) {
+  WorldSpec s;
+  s.w_m = 20.0;
+  s.wall = [](double, double y) { return y > 4.0 && y < 4.1; };
+  // 0.8 m up, the wall at 0 (as the generator writes walls).
+  s.height = [](double, double y) { return static_cast<std::uint8_t>(y > 4.0 && y < 4.1 ? 0 : 80); };
+  s.start = {2.0, 4.42, 0.0};  // the footprint 2 cm clear of the wall
+  const World w = makeWorld(s);
+  int stalls = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    Simulator sim(w, fastOptions(), seed);
+    for (int k = 0; k < 100 && sim.alive(); ++k) sim.step({1.0, 0.0});
+    EXPECT_TRUE(sim.alive());
+    EXPECT_NEAR(sim.truePose().y_m, 4.42, 1e-9);
+    stalls += static_cast<int>(sim.stalls().size());
+  }
+  EXPECT_EQ(stalls, 0);
+}
