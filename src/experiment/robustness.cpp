@@ -265,8 +265,10 @@ RobustnessReport runRobustness(const RobustnessOptions& o, const std::atomic<boo
         "below half of the documented constants' effect; the "
      << o.confirm << " most influential flagged settings are confirmed with " << o.confirm_runs
      << " pairs on seeds from " << o.campaign.first_seed + 1000
-     << ", beside the documented constants on the same seeds. The conclusion **depends on** a "
-        "constant when, confirmed, the area effect's 95 % interval includes zero.\n\n";
+     << ", beside the documented constants on the same seeds. Where the documented constants' "
+        "confirmed area effect is significant (its 95 % interval excludes zero), the conclusion "
+        "**depends on** a constant when, confirmed, that constant's interval includes zero; where "
+        "it is not, a confirmed setting is reported as significant or not, as it is.\n\n";
   md << "Left out (not physical constants):\n\n";
   for (const auto& [key, why] : robustnessLeftOut()) md << "- `" << key << "`: " << why << "\n";
   md << "\n## Screen\n\n| setting | value | pairs | area effect (95 % CI) | time to live C − NC, s "
@@ -294,9 +296,15 @@ RobustnessReport runRobustness(const RobustnessOptions& o, const std::atomic<boo
   } else {
     md << "| setting | value | pairs | area effect (95 % CI) | time to live C − NC, s (95 % CI) "
           "| the conclusion |\n|---|---:|---:|---|---|---|\n";
+    // The documented constants' own confirmation: a conclusion to depend on only if its
+    // interval excludes zero.
+    const RobustnessResult& doc = report.confirmations.front();
+    const auto includesZero = [](const RobustnessResult& r) {
+      return r.area_low && r.area_high && *r.area_low <= 0.0 && *r.area_high >= 0.0;
+    };
+    const bool doc_significant = doc.area_low && doc.area_high && !includesZero(doc);
     for (const RobustnessResult& r : report.confirmations) {
-      const bool depends = !r.setting.key.empty() && r.area_low && r.area_high &&
-                           *r.area_low <= 0.0 && *r.area_high >= 0.0;
+      const bool depends = !r.setting.key.empty() && includesZero(r);
       md << "| " << (r.setting.key.empty() ? "documented constants" : "`" + r.setting.id + "`")
          << " | " << (r.setting.key.empty() ? "" : shortestNumber(r.setting.value)) << " | "
          << r.pairs << " | " << pct(r.area_effect) << " (" << pct(r.area_low) << ", "
@@ -305,9 +313,11 @@ RobustnessReport runRobustness(const RobustnessOptions& o, const std::atomic<boo
                               num(*r.ttl_high, 0) + ")"
                         : std::string("n/a"))
          << " | "
-         << (r.setting.key.empty() ? ""
-             : depends             ? "**depends on it**"
-                                   : "holds")
+         << (r.setting.key.empty()
+                 ? (doc_significant ? "a significant effect" : "no significant effect")
+             : doc_significant ? (depends ? "**depends on it**" : "holds")
+             : depends         ? "no significant effect either"
+                               : "**significant where the documented constants are not**")
          << " |\n";
     }
   }
